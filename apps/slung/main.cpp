@@ -1,0 +1,102 @@
+// slung command line: run, validate and list scenarios.
+// Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "io/run.hpp"
+#include "scenario/scenario.hpp"
+
+namespace fs = std::filesystem;
+using slung::scenario::ScenarioError;
+
+namespace {
+
+// A scenario argument is a file path or the name of a bundled scenario.
+std::string resolve_scenario(const std::string& arg) {
+  if (fs::exists(arg)) return arg;
+  const fs::path bundled = fs::path(slung::io::bundled_scenario_dir()) / (arg + ".yaml");
+  if (fs::exists(bundled)) return bundled.string();
+  const fs::path named = fs::path(slung::io::bundled_scenario_dir()) / arg;
+  if (fs::exists(named)) return named.string();
+  throw ScenarioError(fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
+                                  "see 'slung list')", arg));
+}
+
+int cmd_run(const std::string& file, std::string out, long long seed,
+            const std::vector<std::string>& sets) {
+  const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets, seed);
+  if (out.empty()) out = (fs::path("runs") / sc.name).string();
+  const auto res = slung::io::run_scenario(sc, {out, true});
+  if (!res.ok) {
+    fmt::print(stderr, "slung: run failed: {}\n(partial output in {})\n", res.error, out);
+    return 1;
+  }
+  fmt::print("wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
+             "{:.2f} s\n",
+             out, res.physics_steps, sc.single_lift.rates.duration, res.wall_time_s);
+  return 0;
+}
+
+int cmd_list() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(slung::io::bundled_scenario_dir()))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    std::string desc;
+    try {
+      desc = slung::scenario::load_scenario(f.string(), {}).description;
+    } catch (const ScenarioError& e) {
+      desc = std::string("(invalid: ") + e.what() + ")";
+    }
+    fmt::print("{:<28} {}\n", f.stem().string(), desc);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"slung: simulator and controllers for multirotors carrying suspended loads"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "slung 0.1.0");
+
+  std::string file, out;
+  long long seed = -1;
+  std::vector<std::string> sets;
+  CLI::App* run = app.add_subcommand("run", "Simulate a scenario and write its output folder");
+  run->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
+  run->add_option("--out", out, "Output folder (default runs/NAME)");
+  run->add_option("--seed", seed, "Random seed (overrides sim.seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--set", sets, "Override a scenario key: --set uav.mass=2.2 (repeatable)");
+
+  CLI::App* val = app.add_subcommand("validate", "Check a scenario file without running it");
+  val->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
+  val->add_option("--set", sets, "Override a scenario key (repeatable)");
+
+  app.add_subcommand("list", "List the bundled scenarios with a one-line description");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (run->parsed()) return cmd_run(file, out, seed, sets);
+    if (val->parsed()) {
+      const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
+      fmt::print("{}: ok ({}, {} s)\n", sc.file, sc.name, sc.single_lift.rates.duration);
+      return 0;
+    }
+    return cmd_list();
+  } catch (const ScenarioError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "slung: error: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,38 @@
+# Thesis Section 3.6 / Table 3.1: a 20 m horizontal step in unknown constant wind,
+# the same step with input shaping + delayed feedback blended by the sigmoid schedule (Fig. 3.16).
+name: ch3_step_damped
+description: "Ch. 3 single lift: 20 m step in constant wind with ZV shaping, delayed feedback and sigmoid schedule"
+sim:
+  duration: 40
+  dt: 0.001
+  integrator: rk4
+  seed: 1
+uav:
+  mass: 2.5
+  autopilot:
+    mode: attitude
+    bandwidth: 12
+    damping: 0.9
+    tilt_max_deg: 35
+  drag: {quadratic: 0.06}
+  initial: {p: [0, 0, -10]}
+load:
+  mass: 0.25
+  length: 4.2
+  damping: 0.02
+  drag: {quadratic: 0.005}
+wind:
+  mean: [1.5, 3.0, 0]
+controller:
+  type: backstepping
+  period: 0.01
+  reference: {omega: 1.5, zeta: 1.0, v_max: 4, a_max: 7, j_max: 10}
+  trajectory:
+    type: waypoints
+    waypoints:
+      - {p: [20, 0, -10]}
+  shaper: {enabled: true, zeta: 0.0}
+  delayed_feedback: {enabled: true, gain: 0.325, delay_factor: 0.325}
+  sigmoid: {enabled: true, k: 30, p_c: 0.7, a_threshold: 0.2, window: 2.0}
+log:
+  rate_hz: 100

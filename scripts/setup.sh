@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs the Debian packages slung needs to build and test; a no-op when all are present.
+set -euo pipefail
+pkgs=(build-essential cmake g++ git python3 libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
+      nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,226 @@
+#include "slung/sim/single_lift_sim.hpp"
+
+#include <cmath>
+
+namespace slung {
+
+namespace {
+
+Quat quat_of(const SingleLiftX& x) {
+  return Quat(x(10), x(11), x(12), x(13)).normalized();
+}
+
+void set_quat(SingleLiftX& x, const Quat& q) { x.segment<4>(10) << q.w(), q.x(), q.y(), q.z(); }
+
+// Applied rotor force for the held setpoint at the attitude in x.
+Vec3 applied_force(const SingleLiftModel& m, const SingleLiftState& s, const Quat& q) {
+  if (m.autopilot.mode == AutopilotMode::kIdealForce) return s.F_cmd;
+  return rotor_force(q, autopilot_thrust(m.uav, s.setpoint, q));
+}
+
+}  // namespace
+
+SingleLiftSim::SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed)
+    : model_(model), rates_(make_dividers(model.rates)) {
+  const SingleLiftInitial& in = model_.initial;
+  state_.x.segment<3>(0) = in.p;
+  state_.x.segment<3>(3) = in.v;
+  state_.x.segment<4>(6) << in.phi_L, in.theta_L, in.dphi_L, in.dtheta_L;
+  set_quat(state_.x, quat_from_euler(0.0, 0.0, in.yaw));
+  state_.setpoint.q_d = quat_from_euler(0.0, 0.0, in.yaw);
+  wind_init(model_.wind, state_.wind, seed);
+  state_.rk45_h = model_.rates.dt;
+  if (model_.controller == ControllerKind::kCh3)
+    ch3_init(model_.ch3, state_.ctrl, in.p, static_cast<double>(rates_.control_every) * model_.rates.dt);
+}
+
+void SingleLiftSim::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) const {
+  const Vec3 v = x.segment<3>(3);
+  const double ph = x(6), th = x(7), dph = x(8), dth = x(9);
+  const Quat q = quat_of(x);
+  const Vec3 omega = x.segment<3>(14);
+  KaneTerms k;
+  kane_terms(model_.plant, ph, th, dph, dth, k);
+  // Wind acts through drag on the multirotor and on the load.
+  const Vec3 W = wind_velocity(model_.wind, state_.wind, t);
+  const Vec3 v_L = v + k.J * Eigen::Vector2d(dph, dth);
+  const Vec3 f_uav = drag_force(model_.uav.drag, W - v);
+  const Vec3 f_load = drag_force(model_.load_drag, W - v_L);
+  // (3.29): generalized forces of thrust + drag on the multirotor and drag on the load.
+  Vec5 tau = load_generalized_force(k, f_load);
+  tau.head<3>() += applied_force(model_, state_, q) + f_uav;
+  Vec5 nu;
+  nu << v, dph, dth;
+  const Vec5 acc = kane_accel(model_.plant, k, nu, tau);
+  dx.segment<3>(0) = v;
+  dx.segment<3>(3) = acc.head<3>();
+  dx.segment<2>(6) << dph, dth;
+  dx.segment<2>(8) = acc.tail<2>();
+  // (3.18)-(3.19) attitude with the autopilot's inner loop; frozen for the ideal-force model.
+  if (model_.autopilot.mode == AutopilotMode::kAttitude) {
+    dx.segment<4>(10) = quat_derivative(x.segment<4>(10), omega);
+    const Vec3 tq = autopilot_torque(model_.autopilot, model_.uav, q, omega, state_.setpoint.q_d);
+    dx.segment<3>(14) = angular_acceleration(model_.uav, omega, tq);
+  } else {
+    dx.segment<7>(10).setZero();
+  }
+}
+
+void SingleLiftSim::sense_and_control() {
+  const long k = state_.tick;
+  const double dt = model_.rates.dt;
+  if (k % rates_.sensor_every == 0) {
+    // Perfect sensors: position/velocity, load angles and rates, load-cell tension.
+    SingleLiftMeasurement& m = state_.meas;
+    m.t = state_.t;
+    m.p = state_.x.segment<3>(0);
+    m.v = state_.x.segment<3>(3);
+    m.phi_L = state_.x(6);
+    m.theta_L = state_.x(7);
+    m.dphi_L = state_.x(8);
+    m.dtheta_L = state_.x(9);
+    m.tension = outputs().tension;
+  }
+  if (k % rates_.control_every == 0) {
+    const double dtc = static_cast<double>(rates_.control_every) * dt;
+    if (model_.controller == ControllerKind::kCh3)
+      state_.F_cmd = ch3_update(model_.ch3, state_.ctrl, state_.meas, state_.t, dtc);
+    else
+      state_.F_cmd = model_.open_loop_force;
+    const double yaw = model_.controller == ControllerKind::kCh3 ? model_.ch3.yaw
+                                                                  : model_.initial.yaw;
+    state_.setpoint = autopilot_setpoint(model_.autopilot, model_.uav, state_.F_cmd, yaw);
+    if (model_.autopilot.mode == AutopilotMode::kIdealForce) {
+      // The ideal autopilot realizes F exactly; the attitude shown is the one that would.
+      set_quat(state_.x, state_.setpoint.q_d);
+      state_.x.segment<3>(14).setZero();
+    }
+  }
+}
+
+std::optional<std::string> SingleLiftSim::step() {
+  sense_and_control();
+  // The taut-wire Kane model is only valid while the wire pulls.
+  const double tension_tol = -1e-3 * model_.plant.m_L * model_.plant.g;
+  if (state_.tick % rates_.sensor_every == 0 && state_.meas.tension < tension_tol)
+    return "the wire would push (tension " + std::to_string(state_.meas.tension) +
+           " N) at t = " + std::to_string(state_.t) +
+           " s: the taut-wire single-lift model does not hold";
+  const double dt = model_.rates.dt;
+  const auto f = [this](double t, const SingleLiftX& x, SingleLiftX& dx) { derivative(t, x, dx); };
+  if (model_.integrator == IntegratorKind::kRk4)
+    rk4_step(f, state_.t, state_.x, dt);
+  else
+    rk45_advance(f, state_.t, state_.x, dt, state_.rk45_h, model_.rk45, state_.rk45_stats);
+  // Keep the quaternion on the unit sphere.
+  state_.x.segment<4>(10).normalize();
+  wind_advance(model_.wind, state_.wind, dt);
+  ++state_.tick;
+  state_.t = static_cast<double>(state_.tick) * dt;
+  if (!state_.x.allFinite())
+    return "state became non-finite at t = " + std::to_string(state_.t) + " s";
+  if (std::abs(std::cos(state_.x(7))) < 1e-3)
+    return "load angle theta_L reached the model singularity (pi/2) at t = " +
+           std::to_string(state_.t) + " s";
+  return std::nullopt;
+}
+
+SingleLiftOutputs SingleLiftSim::outputs() const {
+  SingleLiftOutputs o;
+  const SingleLiftX& x = state_.x;
+  SingleLiftX dx;
+  derivative(state_.t, x, dx);
+  const KaneParams& kp = model_.plant;
+  KaneTerms k;
+  kane_terms(kp, x(6), x(7), x(8), x(9), k);
+  const Quat q = quat_of(x);
+  const Eigen::Vector2d qd(x(8), x(9)), qdd(dx(8), dx(9));
+  o.p = x.segment<3>(0);
+  o.v = x.segment<3>(3);
+  o.a = dx.segment<3>(3);
+  o.att = euler_zyx(q.toRotationMatrix());
+  o.thrust = applied_force(model_, state_, q);
+  o.wind = wind_velocity(model_.wind, state_.wind, state_.t);
+  o.p_L = o.p + k.r_L;
+  o.v_L = o.v + k.J * qd;
+  o.a_L = o.a + k.J * qdd + k.Jdot * qd;
+  // The pivot damping D of (3.29) is an internal force pair: f_d on the load, -f_d on the uav.
+  const Vec3 f_d = pivot_damping_force(kp, k, x(8), x(9));
+  o.f_ext_uav = drag_force(model_.uav.drag, o.wind - o.v) - f_d;
+  o.f_ext_load = drag_force(model_.load_drag, o.wind - o.v_L) + f_d;
+  o.phi_L = x(6);
+  o.theta_L = x(7);
+  o.dphi_L = x(8);
+  o.dtheta_L = x(9);
+  // Wire tension from the load's Newton equation along the wire (unit vector load -> uav).
+  const Vec3 u = -k.r_L / kp.L;
+  o.tension = u.dot(kp.m_L * (o.a_L - Vec3(0, 0, kp.g)) - o.f_ext_load);
+  o.length = k.r_L.norm();
+  return o;
+}
+
+std::vector<std::string> SingleLiftSim::columns() {
+  std::vector<std::string> c{"t"};
+  const auto vec = [&c](const std::string& n) {
+    for (const char* k : {"x", "y", "z"}) c.push_back(n + "." + k);
+  };
+  for (const char* n : {"uav1.p", "uav1.v", "uav1.a"}) vec(n);
+  for (const char* n : {"uav1.att.roll", "uav1.att.pitch", "uav1.att.yaw"}) c.push_back(n);
+  for (const char* n : {"uav1.thrust", "uav1.cmd.F", "uav1.f_ext", "load.p", "load.v", "load.a",
+                        "load.f_ext"})
+    vec(n);
+  for (const char* n : {"load.phi_L", "load.theta_L", "load.dphi_L", "load.dtheta_L",
+                        "cable1.tension", "cable1.length"})
+    c.push_back(n);
+  for (const char* n : {"cable1.a", "cable1.b", "wind.v", "ref.p", "ref.v", "ref.a", "ref.raw.p",
+                        "ref.raw.v", "ref.raw.a", "ref.raw.j", "ref.shaped.p", "ref.fb.p", "ref.target",
+                        "uav1.ctrl.w_hat", "uav1.ctrl.z1"})
+    vec(n);
+  for (const char* n : {"uav1.ctrl.alpha45.phi", "uav1.ctrl.alpha45.theta", "uav1.ctrl.gain"})
+    c.push_back(n);
+  return c;
+}
+
+void SingleLiftSim::log_row(double* row) const {
+  const SingleLiftOutputs o = outputs();
+  const Ch3ControllerState& c = state_.ctrl;
+  int i = 0;
+  const auto put = [&](const Vec3& v) {
+    row[i++] = v.x();
+    row[i++] = v.y();
+    row[i++] = v.z();
+  };
+  row[i++] = state_.t;
+  put(o.p);
+  put(o.v);
+  put(o.a);
+  put(o.att);
+  put(o.thrust);
+  put(state_.F_cmd);
+  put(o.f_ext_uav);
+  put(o.p_L);
+  put(o.v_L);
+  put(o.a_L);
+  put(o.f_ext_load);
+  for (double d : {o.phi_L, o.theta_L, o.dphi_L, o.dtheta_L, o.tension, o.length}) row[i++] = d;
+  put(o.p);
+  put(o.p_L);
+  put(o.wind);
+  put(c.xi.head<3>());
+  put(c.xi.segment<3>(3));
+  put(c.xi.tail<3>());
+  put(c.xi_raw.head<3>());
+  put(c.xi_raw.segment<3>(3));
+  put(c.xi_raw.tail<3>());
+  put(c.ref_j);
+  put(c.xi_I.head<3>());
+  put(c.gain * c.xi_D.head<3>());
+  put(c.x_d);
+  put(c.bs.w_hat);
+  put(c.bs.z1);
+  row[i++] = c.bs.alpha45.x();
+  row[i++] = c.bs.alpha45.y();
+  row[i++] = c.gain;
+}
+
+}  // namespace slung

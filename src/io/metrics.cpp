@@ -1,0 +1,145 @@
+#include "io/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace slung::io {
+
+const std::vector<double>& Series::operator[](const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return cols[i];
+  throw std::out_of_range("no logged column " + name);
+}
+
+bool Series::has(const std::string& name) const {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+namespace {
+
+// The three component columns of a logged vector.
+struct Col3 {
+  const std::vector<double>*x, *y, *z;
+  Col3(const Series& s, const std::string& n) : x(&s[n + ".x"]), y(&s[n + ".y"]), z(&s[n + ".z"]) {}
+  double norm(std::size_t i) const { return std::sqrt(sq(i, i, *this)); }
+  double dist(std::size_t i, const Col3& o, std::size_t j) const { return std::sqrt(sq(i, j, o)); }
+  double sq(std::size_t i, std::size_t j, const Col3& o) const {
+    const double a = (*x)[i] - (&o == this && i == j ? 0.0 : (*o.x)[j]);
+    const double b = (*y)[i] - (&o == this && i == j ? 0.0 : (*o.y)[j]);
+    const double c = (*z)[i] - (&o == this && i == j ? 0.0 : (*o.z)[j]);
+    return a * a + b * b + c * c;
+  }
+};
+
+double rms_of(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+// Best time shift (s) aligning the multirotor path with the unshaped reference, refined
+// between samples by a parabola through the three best shifts.
+double best_lag(const std::vector<double>& t, const Col3& p, const Col3& r) {
+  const std::size_t n = t.size();
+  if (n < 8) return 0.0;
+  const double dt = t[1] - t[0];
+  const std::size_t max_shift = std::min<std::size_t>(n / 2, static_cast<std::size_t>(10.0 / dt));
+  std::vector<double> cost(max_shift + 1);
+  for (std::size_t k = 0; k <= max_shift; ++k) {
+    double sum = 0;
+    for (std::size_t i = k; i < n; ++i) sum += p.sq(i, i - k, r);
+    cost[k] = sum / static_cast<double>(n - k);
+  }
+  const std::size_t k = std::min_element(cost.begin(), cost.end()) - cost.begin();
+  double frac = 0;
+  if (k > 0 && k < max_shift) {
+    const double den = cost[k - 1] - 2 * cost[k] + cost[k + 1];
+    if (den > 0) frac = 0.5 * (cost[k - 1] - cost[k + 1]) / den;
+  }
+  return (static_cast<double>(k) + frac) * dt;
+}
+
+}  // namespace
+
+Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
+  Metrics m;
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  if (n == 0) return m;
+  const double t_end = t.back();
+  const Col3 p(s, "uav1.p"), ref(s, "ref.p"), raw(s, "ref.raw.p"), raw_v(s, "ref.raw.v"),
+      raw_a(s, "ref.raw.a"), raw_j(s, "ref.raw.j"), shaped(s, "ref.shaped.p"), acc(s, "uav1.a");
+  const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
+  // Tracking of the commanded reference, over the run and over its last 10 s.
+  std::vector<double> e, e_last, e_raw;
+  double e_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = p.dist(i, ref, i);
+    e.push_back(d);
+    e_max = std::max(e_max, d);
+    if (t[i] >= t_end - 10.0) e_last.push_back(d);
+    e_raw.push_back(p.dist(i, raw, i));
+  }
+  m["tracking_error_rms_m"] = rms_of(e);
+  m["tracking_error_max_m"] = e_max;
+  m["hover_error_rms_last10s_m"] = rms_of(e_last);
+  m["raw_reference_error_rms_m"] = rms_of(e_raw);
+  // Limits actually reached by the unshaped reference, also as fractions of the limits.
+  double vmax = 0, amax = 0, jmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    vmax = std::max(vmax, raw_v.norm(i));
+    amax = std::max(amax, raw_a.norm(i));
+    jmax = std::max(jmax, raw_j.norm(i));
+  }
+  m["ref_speed_max_mps"] = vmax;
+  m["ref_accel_max_mps2"] = amax;
+  m["ref_speed_limit_ratio"] = vmax / lim.v_max;
+  m["ref_accel_limit_ratio"] = amax / lim.a_max;
+  m["ref_jerk_limit_ratio"] = jmax / lim.j_max;
+  // Wind estimate against the true total external force at the end (uav + load).
+  const Col3 fu(s, "uav1.f_ext"), fl(s, "load.f_ext"), wh(s, "uav1.ctrl.w_hat");
+  const std::size_t l = n - 1;
+  const double tx = (*fu.x)[l] + (*fl.x)[l], ty = (*fu.y)[l] + (*fl.y)[l],
+               tz = (*fu.z)[l] + (*fl.z)[l];
+  const double wtrue = std::sqrt(tx * tx + ty * ty + tz * tz);
+  const double werr = std::hypot(tx - (*wh.x)[l], ty - (*wh.y)[l], tz - (*wh.z)[l]);
+  m["disturbance_true_n"] = wtrue;
+  m["disturbance_estimate_n"] = wh.norm(l);
+  if (wtrue > 0) m["disturbance_estimate_error_pct"] = 100.0 * werr / wtrue;
+  // The stop: the last instant the shaped reference still moves (> 1 cm/s).
+  std::size_t i_stop = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (shaped.dist(i, shaped, i - 1) / (t[i] - t[i - 1]) > 0.01) i_stop = i;
+  const double t_stop = t[i_stop];
+  m["stop_time_s"] = t_stop;
+  double amp = 0;
+  for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
+    amp = std::max(amp, std::hypot(phi[i], theta[i]));
+  m["residual_swing_amplitude_rad"] = amp;
+  m["residual_swing_window_s"] = std::min(10.0, t_end - t_stop);
+  // Swing about the quasi-static angles implied by the multirotor's horizontal acceleration,
+  // theta_qs = -atan(a_x / g), phi_qs = atan(a_y / g), from the start of motion to the stop.
+  std::size_t i_move = n;
+  for (std::size_t i = 0; i < n; ++i)
+    if (raw_v.norm(i) > 0.01) {
+      i_move = i;
+      break;
+    }
+  std::vector<double> sw;
+  for (std::size_t i = i_move; i <= i_stop && i < n; ++i) {
+    const double th_qs = -std::atan((*acc.x)[i] / 9.81);
+    const double ph_qs = std::atan((*acc.y)[i] / 9.81);
+    sw.push_back(std::hypot(theta[i] - th_qs, phi[i] - ph_qs));
+  }
+  m["swing_rms_rad"] = rms_of(sw);
+  m["manoeuvre_start_s"] = i_move < n ? t[i_move] : t_end;
+  m["lag_s"] = best_lag(t, p, raw);
+  double tmax = 0;
+  for (double x : s["cable1.tension"]) tmax = std::max(tmax, x);
+  m["tension_max_n"] = tmax;
+  return m;
+}
+
+}  // namespace slung::io

@@ -1,0 +1,29 @@
+// Scenario metrics computed from the logged time series (single-lift family).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace slung::io {
+
+// Columns of a run held in memory, by name.
+struct Series {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  const std::vector<double>& operator[](const std::string& name) const;
+  bool has(const std::string& name) const;
+  std::size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
+};
+
+// Metric name (with unit suffix) -> value.
+using Metrics = std::map<std::string, double>;
+
+// Limits of the reference model, to report how close the reference came to them.
+struct ReferenceLimits {
+  double v_max = 1, a_max = 1, j_max = 1;
+};
+
+Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim);
+
+}  // namespace slung::io

@@ -1,0 +1,32 @@
+// Runs a scenario and writes its output folder (../shared/design/LOGS.md): log.csv,
+// summary.json, scenario.yaml, each written to a temporary name and renamed when complete.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "io/metrics.hpp"
+#include "scenario/scenario.hpp"
+
+namespace slung::io {
+
+struct RunOptions {
+  std::string out_dir;
+  bool progress = false;  // progress bar on stderr (only when it is a terminal)
+};
+
+struct RunResult {
+  bool ok = false;
+  std::string error;
+  Metrics metrics;
+  long physics_steps = 0;
+  double wall_time_s = 0;
+};
+
+// Simulates s; writes the folder; returns ok = false when the run failed (summary says why).
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
+
+// Directory of the bundled scenarios (SLUNG_SCENARIOS overrides the compiled-in path).
+std::string bundled_scenario_dir();
+
+}  // namespace slung::io

@@ -1,0 +1,86 @@
+// Reading scenario YAML with errors that name file, line and key. Every key a section asks for
+// is remembered, so finish() can reject unknown keys and suggest the nearest valid one. Every
+// value actually used (given or default) is copied into a resolved tree, written out as the
+// run's scenario.yaml.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace slung::scenario {
+
+// A bad input: what() is "FILE:LINE: key 'a.b': message".
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where the document came from: file name and the keys overridden on the command line.
+struct Source {
+  std::string file;
+  std::set<std::string> overrides;  // dotted keys set with --set
+};
+
+// A constraint on a number; returns an empty string when v is acceptable.
+using Check = std::function<std::string(double v)>;
+Check positive();
+Check non_negative();
+Check in_range(double lo, double hi);
+
+class Section {
+ public:
+  Section(YAML::Node node, std::string path, std::shared_ptr<const Source> src, YAML::Node out);
+
+  // Scalars. The default is used (and recorded) when the key is absent.
+  double number(const std::string& key, double def, const Check& check = {});
+  double required_number(const std::string& key, const Check& check = {});
+  long integer(const std::string& key, long def, long lo, long hi);
+  bool boolean(const std::string& key, bool def);
+  std::string text(const std::string& key, const std::string& def);
+  std::string choice(const std::string& key, const std::string& def,
+                     const std::vector<std::string>& options);
+  Eigen::Vector3d vec3(const std::string& key, const Eigen::Vector3d& def, const Check& check = {});
+  Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& def, Eigen::Index size,
+                         const Check& check = {});
+  bool has(const std::string& key) const;
+
+  // Nested mapping (absent -> empty section filled with defaults) and list of mappings.
+  Section child(const std::string& key);
+  std::vector<Section> list(const std::string& key);
+
+  // Rejects keys never asked for, with the nearest known key as a suggestion.
+  void finish() const;
+
+  // An error located at this section's key (or the section itself when key is empty).
+  [[noreturn]] void fail(const std::string& key, const std::string& msg) const;
+  std::string key_path(const std::string& key) const;
+
+ private:
+  YAML::Node value(const std::string& key) const;
+  int line_of(const std::string& key) const;
+  double parse_number(const YAML::Node& n, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string path_;
+  std::shared_ptr<const Source> src_;
+  YAML::Node out_;
+  std::set<std::string> known_;
+};
+
+// Loads a file; YAML syntax errors become ScenarioError with the file and line.
+YAML::Node load_file(const std::string& file);
+
+// Applies "a.b.c=value" (value parsed as YAML) to the document; records the key in src.
+void apply_override(YAML::Node& root, const std::string& assignment, Source& src);
+
+// Levenshtein distance, for suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace slung::scenario

@@ -1,0 +1,223 @@
+#include "scenario/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace slung::scenario {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+void read_drag(Section s, DragParams& d) {
+  d.linear = s.number("linear", d.linear, non_negative());
+  d.quadratic = s.number("quadratic", d.quadratic, non_negative());
+  s.finish();
+}
+
+void read_wind(Section s, WindParams& w) {
+  w.mean = s.vec3("mean", w.mean);
+  for (Section g : s.list("gusts")) {
+    GustParams gp;
+    gp.start = g.number("start", 0.0, non_negative());
+    gp.duration = g.number("duration", 1.0, positive());
+    gp.amplitude = g.vec3("amplitude", gp.amplitude);
+    g.finish();
+    w.gusts.push_back(gp);
+  }
+  Section d = s.child("dryden");
+  w.dryden.enabled = d.boolean("enabled", false);
+  w.dryden.sigma = d.vec3("sigma", w.dryden.sigma, non_negative());
+  w.dryden.length = d.vec3("length", w.dryden.length, positive());
+  w.dryden.airspeed = d.number("airspeed", w.dryden.airspeed, positive());
+  d.finish();
+  s.finish();
+}
+
+void read_rates(Section& root, SingleLiftModel& m, std::uint64_t& seed, long long seed_override) {
+  Section sim = root.child("sim");
+  SimRates& r = m.rates;
+  r.duration = sim.number("duration", 40.0, positive());
+  r.dt = sim.number("dt", 0.001, positive());
+  const std::string integ = sim.choice("integrator", "rk4", {"rk4", "rk45"});
+  m.integrator = integ == "rk4" ? IntegratorKind::kRk4 : IntegratorKind::kRk45;
+  m.rk45.rtol = sim.number("rtol", 1e-9, positive());
+  m.rk45.atol = sim.number("atol", 1e-12, positive());
+  const long s = sim.integer("seed", 1, 0, 2147483647);
+  seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override) : static_cast<std::uint64_t>(s);
+  if (!is_multiple(r.duration, r.dt))
+    sim.fail("duration", fmt::format("must be a whole number of physics steps dt = {} s (got {})",
+                                     r.dt, r.duration));
+  sim.finish();
+}
+
+void check_period(Section& s, const std::string& key, double period, double dt) {
+  if (!is_multiple(period, dt))
+    s.fail(key, fmt::format("must be a whole multiple of the physics step sim.dt = {} s (got {})",
+                            dt, period));
+}
+
+void read_controller(Section c, SingleLiftModel& m) {
+  const std::string type = c.choice("type", "backstepping", {"backstepping", "none"});
+  m.controller = type == "none" ? ControllerKind::kNone : ControllerKind::kCh3;
+  m.rates.control_period = c.number("period", 0.01, positive());
+  check_period(c, "period", m.rates.control_period, m.rates.dt);
+  m.open_loop_force = c.vec3("open_loop_force", Eigen::Vector3d(0, 0, -(m.plant.m_c + m.plant.m_L) * m.plant.g));
+  Ch3ControllerParams& p = m.ch3;
+  p.yaw = c.number("yaw_deg", 0.0) * kDeg;
+  // The controller's own model; defaults to the truth.
+  Section mod = c.child("model");
+  KaneParams& km = p.backstepping.model;
+  km = m.plant;
+  km.m_c = mod.number("uav_mass", m.plant.m_c, positive());
+  km.m_L = mod.number("load_mass", m.plant.m_L, positive());
+  km.L = mod.number("length", m.plant.L, positive());
+  km.d = mod.number("damping", std::max(m.plant.d, 0.05), positive());
+  km.epsilon = mod.number("epsilon", 0.01, positive());
+  mod.finish();
+  Section g = c.child("gains");
+  p.backstepping.K1 = g.vec3("K1", p.backstepping.K1, positive());
+  p.backstepping.K2 = g.vector("K2", p.backstepping.K2, 5, positive());
+  p.backstepping.rho = g.number("rho", p.backstepping.rho, non_negative());
+  g.finish();
+  Section r = c.child("reference");
+  p.reference.omega = r.number("omega", p.reference.omega, positive());
+  p.reference.zeta = r.number("zeta", p.reference.zeta, positive());
+  p.reference.v_max = r.number("v_max", p.reference.v_max, positive());
+  p.reference.a_max = r.number("a_max", p.reference.a_max, positive());
+  p.reference.j_max = r.number("j_max", p.reference.j_max, positive());
+  r.finish();
+  Section t = c.child("trajectory");
+  const std::string kind = t.choice("type", "waypoints", {"waypoints", "figure8"});
+  p.trajectory.kind = kind == "figure8" ? TrajectoryParams::Kind::kFigure8
+                                        : TrajectoryParams::Kind::kWaypoints;
+  p.trajectory.accept_radius = t.number("accept_radius", p.trajectory.accept_radius, positive());
+  for (Section w : t.list("waypoints")) {
+    Waypoint wp;
+    wp.p = w.vec3("p", m.initial.p);
+    wp.hold = w.number("hold", 0.0, non_negative());
+    w.finish();
+    p.trajectory.waypoints.push_back(wp);
+  }
+  if (kind == "waypoints" && p.trajectory.waypoints.empty() && m.controller == ControllerKind::kCh3)
+    t.fail("waypoints", "is required for trajectory type 'waypoints' (a list of {p: [x, y, z]})");
+  Section f = t.child("figure8");
+  Figure8& f8 = p.trajectory.figure8;
+  f8.center = f.vec3("center", m.initial.p);
+  f8.a = f.number("a", f8.a, positive());
+  f8.b = f.number("b", f8.b, positive());
+  f8.period = f.number("period", f8.period, positive());
+  f8.start = f.number("start", f8.start, non_negative());
+  f8.laps = f.number("laps", f8.laps, positive());
+  f.finish();
+  t.finish();
+  Section sh = c.child("shaper");
+  p.shaper_enabled = sh.boolean("enabled", false);
+  p.shaper_zeta = sh.number("zeta", 0.0, in_range(0.0, 0.99));
+  sh.finish();
+  Section fb = c.child("delayed_feedback");
+  p.feedback_enabled = fb.boolean("enabled", false);
+  p.feedback.gain = fb.number("gain", p.feedback.gain, non_negative());
+  p.feedback.delay_factor = fb.number("delay_factor", p.feedback.delay_factor, positive());
+  fb.finish();
+  Section sg = c.child("sigmoid");
+  p.sigmoid_enabled = sg.boolean("enabled", false);
+  p.sigmoid.k = sg.number("k", p.sigmoid.k, positive());
+  p.sigmoid.p_c = sg.number("p_c", p.sigmoid.p_c, in_range(0.0, 1.0));
+  p.sigmoid.a_threshold = sg.number("a_threshold", p.sigmoid.a_threshold, positive());
+  p.sigmoid.window = sg.number("window", p.sigmoid.window, positive());
+  check_period(sg, "window", p.sigmoid.window, m.rates.control_period);
+  sg.finish();
+  c.finish();
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                       long long seed_override) {
+  YAML::Node doc = load_file(file);
+  if (!doc.IsDefined() || doc.IsNull()) doc = YAML::Node(YAML::NodeType::Map);
+  auto src = std::make_shared<Source>();
+  src->file = file;
+  for (const std::string& o : overrides) apply_override(doc, o, *src);
+  Scenario sc;
+  sc.file = file;
+  sc.resolved = YAML::Node(YAML::NodeType::Map);
+  Section root(doc, "", src, sc.resolved);
+  sc.name = root.text("name", std::filesystem::path(file).stem().string());
+  sc.description = root.text("description", "");
+  sc.family = root.choice("model", "single_lift", {"single_lift"});
+  SingleLiftModel& m = sc.single_lift;
+  read_rates(root, m, sc.seed, seed_override);
+  if (seed_override >= 0) sc.resolved["sim"]["seed"] = seed_override;
+
+  Section uav = root.child("uav");
+  m.plant.m_c = m.uav.mass = uav.required_number("mass", positive());
+  m.uav.inertia = uav.vec3("inertia", m.uav.inertia, positive());
+  m.uav.thrust_min = uav.number("thrust_min", m.uav.thrust_min, non_negative());
+  m.uav.thrust_max = uav.number("thrust_max", m.uav.thrust_max, positive());
+  if (m.uav.thrust_max <= m.uav.thrust_min)
+    uav.fail("thrust_max", fmt::format("must be > uav.thrust_min = {} (got {})", m.uav.thrust_min,
+                                       m.uav.thrust_max));
+  read_drag(uav.child("drag"), m.uav.drag);
+  Section ap = uav.child("autopilot");
+  m.autopilot.mode = ap.choice("mode", "attitude", {"attitude", "ideal"}) == "ideal"
+                         ? AutopilotMode::kIdealForce
+                         : AutopilotMode::kAttitude;
+  m.autopilot.bandwidth = ap.number("bandwidth", m.autopilot.bandwidth, positive());
+  m.autopilot.damping = ap.number("damping", m.autopilot.damping, positive());
+  m.autopilot.tilt_max = ap.number("tilt_max_deg", 35.0, in_range(1.0, 80.0)) * kDeg;
+  ap.finish();
+  Section ui = uav.child("initial");
+  m.initial.p = ui.vec3("p", m.initial.p);
+  m.initial.v = ui.vec3("v", m.initial.v);
+  m.initial.yaw = ui.number("yaw_deg", 0.0) * kDeg;
+  ui.finish();
+  uav.finish();
+
+  Section load = root.child("load");
+  m.plant.m_L = load.required_number("mass", positive());
+  m.plant.L = load.required_number("length", positive());
+  m.plant.d = load.number("damping", 0.0, non_negative());
+  m.plant.epsilon = load.number("epsilon", 0.0, non_negative());
+  read_drag(load.child("drag"), m.load_drag);
+  Section li = load.child("initial");
+  m.initial.phi_L = li.number("phi_deg", 0.0, in_range(-80, 80)) * kDeg;
+  m.initial.theta_L = li.number("theta_deg", 0.0, in_range(-80, 80)) * kDeg;
+  m.initial.dphi_L = li.number("dphi_deg_s", 0.0) * kDeg;
+  m.initial.dtheta_L = li.number("dtheta_deg_s", 0.0) * kDeg;
+  li.finish();
+  load.finish();
+
+  read_wind(root.child("wind"), m.wind);
+
+  Section sens = root.child("sensors");
+  m.rates.sensor_period = sens.number("period", 0.01, positive());
+  check_period(sens, "period", m.rates.sensor_period, m.rates.dt);
+  sens.choice("profile", "perfect", {"perfect"});
+  sens.finish();
+
+  read_controller(root.child("controller"), m);
+
+  Section log = root.child("log");
+  const double rate = log.number("rate_hz", 1.0 / m.rates.control_period, positive());
+  m.rates.log_period = 1.0 / rate;
+  if (!is_multiple(m.rates.log_period, m.rates.dt))
+    log.fail("rate_hz", fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
+                                    "(got {} Hz)", m.rates.dt, rate));
+  log.finish();
+  root.finish();
+  return sc;
+}
+
+std::string resolved_yaml(const Scenario& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << s.resolved;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace slung::scenario

@@ -1,0 +1,33 @@
+// Scenario files -> the plain model structs of slung_core. See docs/scenarios.md for the keys.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenario/reader.hpp"
+#include "slung/sim/single_lift_sim.hpp"
+
+namespace slung::scenario {
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::string family;  // "single_lift"
+  std::uint64_t seed = 1;
+  SingleLiftModel single_lift;
+  YAML::Node resolved;  // every value used, defaults filled in
+};
+
+// Parses and validates a scenario file with --set overrides; throws ScenarioError.
+// seed_override >= 0 replaces sim.seed.
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                       long long seed_override = -1);
+
+// Resolved scenario as YAML text.
+std::string resolved_yaml(const Scenario& s);
+
+}  // namespace slung::scenario
