@@ -1,7 +1,9 @@
-# Thesis Section 3.6 / Table 3.1: a 20 m horizontal step in unknown constant wind,
-# the same step with input shaping + delayed feedback blended by the sigmoid schedule (Fig. 3.16).
+# Thesis Sections 3.7-3.8: the 20 m step of ch3_step (Table 3.1, constant unknown wind) with
+# the complete swing-damping structure of Figure 3.16: ZV input shaping (3.76)-(3.79), delayed
+# feedback (3.80)-(3.82) with G_d = 0.325, tau_d = 0.325 T_d (3.81), blended by the sigmoid
+# schedule (3.83)-(3.85), k = 30, p_c = 0.7.
 name: ch3_step_damped
-description: "Ch. 3 single lift: 20 m step in constant wind with ZV shaping, delayed feedback and sigmoid schedule"
+description: "Ch. 3 single lift: the 20 m step with input shaping + delayed feedback + sigmoid schedule"
 sim:
   duration: 40
   dt: 0.001
@@ -20,13 +22,13 @@ load:
   mass: 0.25
   length: 4.2
   damping: 0.02
-  drag: {quadratic: 0.005}
+  drag: {quadratic: 0.0}  # (3.29): the unknown wind force acts on the multirotor only
 wind:
   mean: [1.5, 3.0, 0]
 controller:
   type: backstepping
   period: 0.01
-  reference: {omega: 1.5, zeta: 1.0, v_max: 4, a_max: 7, j_max: 10}
+  reference: {omega: 2.5, zeta: 1.5, v_max: 4, a_max: 7, j_max: 10}
   trajectory:
     type: waypoints
     waypoints:

@@ -1,1 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(SLUNG_CHECK_RUN "${CMAKE_SOURCE_DIR}/../shared/tools/check-run" CACHE FILEPATH
+    "The run-folder contract checker (shared/tools/check-run)")
+
+file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
+list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp)
+add_executable(slung_tests ${SLUNG_TEST_SOURCES})
+target_link_libraries(slung_tests PRIVATE slung_io GTest::gtest_main slung_warnings)
+target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
+gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(slung_alloc_test test_alloc.cpp)
+target_link_libraries(slung_alloc_test PRIVATE slung_core GTest::gtest_main slung_warnings)
+gtest_discover_tests(slung_alloc_test DISCOVERY_TIMEOUT 60)
+
+# The command line end to end: every bundled scenario through check-run --newton, determinism,
+# bad input.
+add_test(NAME cli_end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:slung>
+                 ${CMAKE_SOURCE_DIR}/scenarios ${SLUNG_CHECK_RUN} ${CMAKE_BINARY_DIR}/cli_tmp)
+set_tests_properties(cli_end_to_end PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,6 +1,7 @@
 #include "io/metrics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +18,8 @@ bool Series::has(const std::string& name) const {
 }
 
 namespace {
+
+using Vector3 = std::array<double, 3>;
 
 // The three component columns of a logged vector.
 struct Col3 {
@@ -98,25 +101,48 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   m["ref_speed_limit_ratio"] = vmax / lim.v_max;
   m["ref_accel_limit_ratio"] = amax / lim.a_max;
   m["ref_jerk_limit_ratio"] = jmax / lim.j_max;
-  // Wind estimate against the true total external force at the end (uav + load).
+  // Wind estimate against the true total external force (uav + load), both averaged over the
+  // last 10 s (the load keeps swinging in the undamped cases, and the estimate with it).
   const Col3 fu(s, "uav1.f_ext"), fl(s, "load.f_ext"), wh(s, "uav1.ctrl.w_hat");
-  const std::size_t l = n - 1;
-  const double tx = (*fu.x)[l] + (*fl.x)[l], ty = (*fu.y)[l] + (*fl.y)[l],
-               tz = (*fu.z)[l] + (*fl.z)[l];
-  const double wtrue = std::sqrt(tx * tx + ty * ty + tz * tz);
-  const double werr = std::hypot(tx - (*wh.x)[l], ty - (*wh.y)[l], tz - (*wh.z)[l]);
-  m["disturbance_true_n"] = wtrue;
-  m["disturbance_estimate_n"] = wh.norm(l);
-  if (wtrue > 0) m["disturbance_estimate_error_pct"] = 100.0 * werr / wtrue;
+  Vector3 tr_mean{}, es_mean{};
+  double cnt10 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t[i] < t_end - 10.0) continue;
+    tr_mean[0] += (*fu.x)[i] + (*fl.x)[i];
+    tr_mean[1] += (*fu.y)[i] + (*fl.y)[i];
+    tr_mean[2] += (*fu.z)[i] + (*fl.z)[i];
+    es_mean[0] += (*wh.x)[i];
+    es_mean[1] += (*wh.y)[i];
+    es_mean[2] += (*wh.z)[i];
+    cnt10 += 1;
+  }
+  double wtrue = 0, werr = 0, west = 0;
+  for (int k = 0; k < 3; ++k) {
+    tr_mean[k] /= cnt10;
+    es_mean[k] /= cnt10;
+    wtrue += tr_mean[k] * tr_mean[k];
+    west += es_mean[k] * es_mean[k];
+    werr += (tr_mean[k] - es_mean[k]) * (tr_mean[k] - es_mean[k]);
+  }
+  m["disturbance_true_n"] = std::sqrt(wtrue);
+  m["disturbance_estimate_n"] = std::sqrt(west);
+  if (wtrue > 0) m["disturbance_estimate_error_pct"] = 100.0 * std::sqrt(werr / wtrue);
   // The stop: the last instant the shaped reference still moves (> 1 cm/s).
   std::size_t i_stop = 0;
   for (std::size_t i = 1; i < n; ++i)
     if (shaped.dist(i, shaped, i - 1) / (t[i] - t[i - 1]) > 0.01) i_stop = i;
   const double t_stop = t[i_stop];
   m["stop_time_s"] = t_stop;
+  // Residual swing: largest deviation of (phi_L, theta_L) from their mean over the 10 s
+  // after the stop (the mean is the steady angle that wind drag on the load holds).
+  double mph = 0, mth = 0, cnt = 0;
+  for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
+    mph += phi[i], mth += theta[i], cnt += 1;
+  mph /= std::max(cnt, 1.0);
+  mth /= std::max(cnt, 1.0);
   double amp = 0;
   for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
-    amp = std::max(amp, std::hypot(phi[i], theta[i]));
+    amp = std::max(amp, std::hypot(phi[i] - mph, theta[i] - mth));
   m["residual_swing_amplitude_rad"] = amp;
   m["residual_swing_window_s"] = std::min(10.0, t_end - t_stop);
   // Swing about the quasi-static angles implied by the multirotor's horizontal acceleration,

@@ -64,7 +64,7 @@ inline Eigen::Vector4d quat_derivative(const Eigen::Vector4d& q_wxyz, const Vec3
 // Exact rotation by a constant body rate over dt (exponential map), for attitude propagation.
 inline Quat quat_integrate(const Quat& q, const Vec3& omega_b, double dt) {
   const double angle = omega_b.norm() * dt;
-  if (angle < 1e-12) return q;
+  if (std::abs(angle) < 1e-15) return q;
   return (q * Quat(Eigen::AngleAxisd(angle, omega_b.normalized()))).normalized();
 }
 

@@ -1,0 +1,74 @@
+// No heap allocation inside the step loop: every operator new is counted, and Eigen's own
+// malloc guard (EIGEN_RUNTIME_NO_MALLOC) is armed while stepping.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "slung/sim/single_lift_sim.hpp"
+
+namespace {
+std::atomic<long> g_allocs{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace slung;
+
+namespace {
+
+SingleLiftModel full_model(AutopilotMode mode, IntegratorKind integ) {
+  SingleLiftModel m;
+  m.plant.d = 0.02;
+  m.autopilot.mode = mode;
+  m.integrator = integ;
+  m.wind.mean = Eigen::Vector3d(1.5, 3.0, 0.0);
+  m.wind.gusts.push_back({2.0, 1.0, Eigen::Vector3d(0, 2, 0)});
+  m.wind.dryden.enabled = true;
+  m.wind.dryden.sigma = Eigen::Vector3d(0.5, 0.5, 0.2);
+  m.rates.duration = 10.0;
+  m.ch3.backstepping.model = m.plant;
+  m.ch3.backstepping.model.d = 0.05;
+  m.ch3.backstepping.model.epsilon = 0.01;
+  m.ch3.trajectory.waypoints = {{Eigen::Vector3d(5, 0, -10), 0.0}};
+  m.ch3.shaper_enabled = m.ch3.feedback_enabled = m.ch3.sigmoid_enabled = true;
+  return m;
+}
+
+void expect_no_allocation(const SingleLiftModel& m) {
+  SingleLiftSim sim(m, 3);
+  std::vector<double> row(SingleLiftSim::columns().size());
+  const long before = g_allocs.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  while (!sim.done()) {
+    if (sim.log_due()) sim.log_row(row.data());
+    ASSERT_FALSE(sim.step().has_value());
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocs.load() - before, 0);
+}
+
+}  // namespace
+
+TEST(NoAllocation, ClosedLoopAttitudeRk4) {
+  expect_no_allocation(full_model(AutopilotMode::kAttitude, IntegratorKind::kRk4));
+}
+TEST(NoAllocation, ClosedLoopIdealRk45) {
+  expect_no_allocation(full_model(AutopilotMode::kIdealForce, IntegratorKind::kRk45));
+}
+TEST(NoAllocation, CounterSeesAllocations) {
+  const long before = g_allocs.load();
+  auto* v = new std::vector<double>(100);
+  delete v;
+  EXPECT_GE(g_allocs.load() - before, 2);
+}
