@@ -45,10 +45,14 @@ void run_steps(benchmark::State& st, const slung::SingleLiftModel& m) {
 }
 
 // Kane plant + attitude autopilot + wind drag, constant force command, RK4 at 1 kHz.
-void single_lift_open(benchmark::State& st) { run_steps(st, ch3_model(false)); }
+void single_lift_open(benchmark::State& st) {
+  run_steps(st, ch3_model(false));
+}
 // The same with the full Ch. 3 controller (reference model, shaper, delayed feedback,
 // sigmoid, backstepping) at 100 Hz.
-void single_lift_closed(benchmark::State& st) { run_steps(st, ch3_model(true)); }
+void single_lift_closed(benchmark::State& st) {
+  run_steps(st, ch3_model(true));
+}
 
 BENCHMARK(single_lift_open);
 BENCHMARK(single_lift_closed);

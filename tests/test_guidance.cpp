@@ -124,8 +124,8 @@ TEST(DelayedFeedback, MatchesAnalyticDelayedSignal) {
   double t = 0;
   for (int i = 0; i <= 10000; ++i) {
     t = i * dt;
-    xi = fb.update(Eigen::Vector4d(B * std::cos(w * t), A * std::sin(w * t), -B * w * std::sin(w * t),
-                                   A * w * std::cos(w * t)));
+    xi = fb.update(Eigen::Vector4d(B * std::cos(w * t), A * std::sin(w * t),
+                                   -B * w * std::sin(w * t), A * w * std::cos(w * t)));
   }
   const double td = t - tau;
   const double th = A * std::sin(w * td), dth = A * w * std::cos(w * td), ddth = -w * w * th;

@@ -47,7 +47,8 @@ SingleLiftModel passive_model(double dt, double duration, const Vector3d& F) {
 double zero_crossing_period(const std::vector<double>& t, const std::vector<double>& x) {
   std::vector<double> up;
   for (std::size_t i = 1; i < x.size(); ++i)
-    if (x[i - 1] < 0 && x[i] >= 0) up.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1]));
+    if (x[i - 1] < 0 && x[i] >= 0)
+      up.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1]));
   EXPECT_GE(up.size(), 3u);
   return (up.back() - up.front()) / static_cast<double>(up.size() - 1);
 }
@@ -89,7 +90,8 @@ TEST(Kane, MassMatrixMatchesKineticEnergy) {
     Vec5 nu;
     nu << v, dph, dth;
     const Vector3d dpl = (load_offset(k.L, ph + h * dph, th + h * dth) -
-                          load_offset(k.L, ph - h * dph, th - h * dth)) / (2 * h);
+                          load_offset(k.L, ph - h * dph, th - h * dth)) /
+                         (2 * h);
     const double T = 0.5 * k.m_c * v.squaredNorm() + 0.5 * k.m_L * (v + dpl).squaredNorm();
     EXPECT_NEAR(0.5 * nu.dot(t.M * nu), T, 1e-8);
     const Eigen::Matrix2d JtJ = t.J.transpose() * t.J;
@@ -148,7 +150,8 @@ TEST(Kane, AgreesWithNewtonianFreeBodies) {
     const Vector3d wire = k.m_L * a_L - k.m_L * g - f_load - f_d;  // = T u
     const Vector3d u_wire = -t.r_L.normalized();
     EXPECT_LT((wire - wire.dot(u_wire) * u_wire).norm(), 2e-4 * (1 + wire.norm()));
-    EXPECT_LT((k.m_c * acc.head<3>() - (k.m_c * g + F + f_uav - f_d - wire)).norm(), 2e-4 * (1 + wire.norm()));
+    EXPECT_LT((k.m_c * acc.head<3>() - (k.m_c * g + F + f_uav - f_d - wire)).norm(),
+              2e-4 * (1 + wire.norm()));
     // The damping pair reproduces -d q' on the angle rows.
     EXPECT_LT((t.J.transpose() * f_d + k.d * Eigen::Vector2d(dph, dth)).norm(), 1e-10);
   }

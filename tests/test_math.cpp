@@ -47,8 +47,9 @@ TEST(Rotation, QuaternionDerivativeMatchesExponentialMap) {
   const Vec3 w(1.0, 2.0, -0.5);
   const double h = 1e-6;
   const Quat q1 = quat_integrate(q, w, h);
-  const Eigen::Vector4d fd =
-      (Eigen::Vector4d(q1.w(), q1.x(), q1.y(), q1.z()) - Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())) / h;
+  const Eigen::Vector4d fd = (Eigen::Vector4d(q1.w(), q1.x(), q1.y(), q1.z()) -
+                              Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())) /
+                             h;
   EXPECT_LT((quat_derivative(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), w) - fd).norm(), 1e-5);
 }
 

@@ -1,8 +1,9 @@
 // slung command line: run, validate and list scenarios.
 // Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 
 #include "io/run.hpp"
@@ -20,8 +21,10 @@ std::string resolve_scenario(const std::string& arg) {
   if (fs::exists(bundled)) return bundled.string();
   const fs::path named = fs::path(slung::io::bundled_scenario_dir()) / arg;
   if (fs::exists(named)) return named.string();
-  throw ScenarioError(fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
-                                  "see 'slung list')", arg));
+  throw ScenarioError(
+      fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
+                  "see 'slung list')",
+                  arg));
 }
 
 int cmd_run(const std::string& file, std::string out, long long seed,
@@ -33,9 +36,10 @@ int cmd_run(const std::string& file, std::string out, long long seed,
     fmt::print(stderr, "slung: run failed: {}\n(partial output in {})\n", res.error, out);
     return 1;
   }
-  fmt::print("wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
-             "{:.2f} s\n",
-             out, res.physics_steps, sc.single_lift.rates.duration, res.wall_time_s);
+  fmt::print(
+      "wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
+      "{:.2f} s\n",
+      out, res.physics_steps, sc.single_lift.rates.duration, res.wall_time_s);
   return 0;
 }
 
@@ -69,7 +73,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Simulate a scenario and write its output folder");
   run->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
   run->add_option("--out", out, "Output folder (default runs/NAME)");
-  run->add_option("--seed", seed, "Random seed (overrides sim.seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed, "Random seed (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
   run->add_option("--set", sets, "Override a scenario key: --set uav.mass=2.2 (repeatable)");
 
   CLI::App* val = app.add_subcommand("validate", "Check a scenario file without running it");

@@ -20,8 +20,7 @@ Eigen::Vector3d backstepping_update(const BacksteppingParams& p, BacksteppingSta
   // (3.56) alpha_1:3' = r'' - K1 H z2 + K1 K1 z1.
   const Eigen::Vector3d alpha13_dot = in.r_ddot - K1 * z2.head<3>() + K1 * K1 * z1;
   // gamma below (3.55).
-  const Eigen::Vector2d gamma = -t.G.tail<2>() +
-                                p.K2.tail<2>().cwiseProduct(z2.tail<2>()) -
+  const Eigen::Vector2d gamma = -t.G.tail<2>() + p.K2.tail<2>().cwiseProduct(z2.tail<2>()) -
                                 t.M.bottomLeftCorner<2, 3>() * alpha13_dot;
   // (3.59) M_a alpha_4:5' = -D_a alpha_4:5 - C_a alpha_4:5 + gamma.
   const Eigen::Matrix2d Ma = t.M.bottomRightCorner<2, 2>();

@@ -35,7 +35,8 @@ Eigen::Vector3d trajectory_target(const TrajectoryParams& tp, Ch3ControllerState
     const Figure8& f = tp.figure8;
     const double tau = std::clamp(t - f.start, 0.0, f.laps * f.period);
     const double w = 2.0 * std::numbers::pi / f.period;
-    return f.center + Eigen::Vector3d(f.a * std::sin(w * tau), 0.5 * f.b * std::sin(2 * w * tau), 0);
+    return f.center +
+           Eigen::Vector3d(f.a * std::sin(w * tau), 0.5 * f.b * std::sin(2 * w * tau), 0);
   }
   if (tp.waypoints.empty()) return s.x_d;
   const Waypoint& wp = tp.waypoints[s.wp_index];
@@ -71,8 +72,8 @@ Eigen::Vector3d ch3_update(const Ch3ControllerParams& p, Ch3ControllerState& s,
   s.gain = p.feedback_enabled ? (p.sigmoid_enabled ? S : 1.0) : 0.0;
   s.xi = s.xi_I + s.gain * s.xi_D;
   // (3.57) tracking of the composed reference.
-  const BacksteppingInput in{m.p,       m.v,          m.phi_L,        m.theta_L,
-                             m.dphi_L,  m.dtheta_L,   s.xi.head<3>(), s.xi.segment<3>(3),
+  const BacksteppingInput in{m.p,           m.v,        m.phi_L,        m.theta_L,
+                             m.dphi_L,      m.dtheta_L, s.xi.head<3>(), s.xi.segment<3>(3),
                              s.xi.tail<3>()};
   s.F = backstepping_update(p.backstepping, s.bs, in, dt);
   // Advance the trajectory source and the reference model to the next instant.

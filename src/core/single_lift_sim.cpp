@@ -10,7 +10,9 @@ Quat quat_of(const SingleLiftX& x) {
   return Quat(x(10), x(11), x(12), x(13)).normalized();
 }
 
-void set_quat(SingleLiftX& x, const Quat& q) { x.segment<4>(10) << q.w(), q.x(), q.y(), q.z(); }
+void set_quat(SingleLiftX& x, const Quat& q) {
+  x.segment<4>(10) << q.w(), q.x(), q.y(), q.z();
+}
 
 // Applied rotor force for the held setpoint at the attitude in x.
 Vec3 applied_force(const SingleLiftModel& m, const SingleLiftState& s, const Quat& q) {
@@ -31,7 +33,8 @@ SingleLiftSim::SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed)
   wind_init(model_.wind, state_.wind, seed);
   state_.rk45_h = model_.rates.dt;
   if (model_.controller == ControllerKind::kCh3)
-    ch3_init(model_.ch3, state_.ctrl, in.p, static_cast<double>(rates_.control_every) * model_.rates.dt);
+    ch3_init(model_.ch3, state_.ctrl, in.p,
+             static_cast<double>(rates_.control_every) * model_.rates.dt);
 }
 
 void SingleLiftSim::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) const {
@@ -87,8 +90,8 @@ void SingleLiftSim::sense_and_control() {
       state_.F_cmd = ch3_update(model_.ch3, state_.ctrl, state_.meas, state_.t, dtc);
     else
       state_.F_cmd = model_.open_loop_force;
-    const double yaw = model_.controller == ControllerKind::kCh3 ? model_.ch3.yaw
-                                                                  : model_.initial.yaw;
+    const double yaw =
+        model_.controller == ControllerKind::kCh3 ? model_.ch3.yaw : model_.initial.yaw;
     state_.setpoint = autopilot_setpoint(model_.autopilot, model_.uav, state_.F_cmd, yaw);
     if (model_.autopilot.mode == AutopilotMode::kIdealForce) {
       // The ideal autopilot realizes F exactly; the attitude shown is the one that would.
@@ -166,15 +169,15 @@ std::vector<std::string> SingleLiftSim::columns() {
   };
   for (const char* n : {"uav1.p", "uav1.v", "uav1.a"}) vec(n);
   for (const char* n : {"uav1.att.roll", "uav1.att.pitch", "uav1.att.yaw"}) c.push_back(n);
-  for (const char* n : {"uav1.thrust", "uav1.cmd.F", "uav1.f_ext", "load.p", "load.v", "load.a",
-                        "load.f_ext"})
+  for (const char* n :
+       {"uav1.thrust", "uav1.cmd.F", "uav1.f_ext", "load.p", "load.v", "load.a", "load.f_ext"})
     vec(n);
   for (const char* n : {"load.phi_L", "load.theta_L", "load.dphi_L", "load.dtheta_L",
                         "cable1.tension", "cable1.length"})
     c.push_back(n);
   for (const char* n : {"cable1.a", "cable1.b", "wind.v", "ref.p", "ref.v", "ref.a", "ref.raw.p",
-                        "ref.raw.v", "ref.raw.a", "ref.raw.j", "ref.shaped.p", "ref.fb.p", "ref.target",
-                        "uav1.ctrl.w_hat", "uav1.ctrl.z1"})
+                        "ref.raw.v", "ref.raw.a", "ref.raw.j", "ref.shaped.p", "ref.fb.p",
+                        "ref.target", "uav1.ctrl.w_hat", "uav1.ctrl.z1"})
     vec(n);
   for (const char* n : {"uav1.ctrl.alpha45.phi", "uav1.ctrl.alpha45.theta", "uav1.ctrl.gain"})
     c.push_back(n);

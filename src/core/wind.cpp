@@ -13,8 +13,8 @@ namespace {
 // State space (controllable form) x1' = x2, x2' = (-x1 - 2 tau x2 + n) / tau^2,
 // y = sigma sqrt(tau) (x1 + sqrt3 tau x2).
 struct SecondOrder {
-  Eigen::Matrix2d Ad;   // exact discrete transition
-  Eigen::Matrix2d Lq;   // Cholesky factor of the discrete process noise covariance
+  Eigen::Matrix2d Ad;  // exact discrete transition
+  Eigen::Matrix2d Lq;  // Cholesky factor of the discrete process noise covariance
 };
 
 SecondOrder discretize(double tau, double dt) {

@@ -165,8 +165,8 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   j["enums"] = json::object();
   j["bodies"] = {{"uav1", {{"mass_kg", m.plant.m_c}, {"kind", "multirotor"}}},
                  {"load", {{"mass_kg", m.plant.m_L}, {"kind", "point_mass"}}}};
-  j["cables"] = {{"cable1",
-                  {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
+  j["cables"] = {
+      {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
   j["events"] = json::array();
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;

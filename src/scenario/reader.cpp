@@ -7,6 +7,13 @@
 
 namespace slung::scenario {
 
+namespace {
+// Shortest text that reads back as the same double.
+std::string shortest(double v) {
+  return fmt::format("{}", v);
+}
+}  // namespace
+
 Check positive() {
   return [](double v) { return v > 0 ? std::string() : fmt::format("must be > 0 (got {})", v); };
 }
@@ -21,8 +28,12 @@ Check in_range(double lo, double hi) {
 }
 
 Section::Section(YAML::Node node, std::string path, std::shared_ptr<const Source> src,
-                 YAML::Node out)
-    : node_(std::move(node)), path_(std::move(path)), src_(std::move(src)), out_(std::move(out)) {
+                 YAML::Node out, int key_line)
+    : node_(std::move(node)),
+      path_(std::move(path)),
+      src_(std::move(src)),
+      out_(std::move(out)),
+      key_line_(key_line) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
     fail("", "must be a mapping of keys to values");
 }
@@ -46,8 +57,7 @@ int Section::line_of(const std::string& key) const {
     for (auto it = node_.begin(); it != node_.end(); ++it)
       if (it->first.Scalar() == key) return it->first.Mark().line + 1;
   }
-  const int l = node_.Mark().line;
-  return l >= 0 ? l + 1 : 1;
+  return key_line_;
 }
 
 void Section::fail(const std::string& key, const std::string& msg) const {
@@ -81,7 +91,7 @@ double Section::number(const std::string& key, double def, const Check& check) {
     const std::string e = check(v);
     if (!e.empty()) fail(key, e);
   }
-  out_[key] = v;
+  out_[key] = shortest(v);
   return v;
 }
 
@@ -94,8 +104,8 @@ double Section::required_number(const std::string& key, const Check& check) {
 }
 
 long Section::integer(const std::string& key, long def, long lo, long hi) {
-  const double v = number(key, static_cast<double>(def), in_range(static_cast<double>(lo),
-                                                                  static_cast<double>(hi)));
+  const double v = number(key, static_cast<double>(def),
+                          in_range(static_cast<double>(lo), static_cast<double>(hi)));
   if (v != std::floor(v)) fail(key, fmt::format("must be a whole number (got {})", v));
   out_[key] = static_cast<long>(v);
   return static_cast<long>(v);
@@ -147,7 +157,8 @@ Eigen::VectorXd Section::vector(const std::string& key, const Eigen::VectorXd& d
   if (n.IsDefined() && !n.IsNull()) {
     if (!n.IsSequence() || static_cast<Eigen::Index>(n.size()) != size)
       fail(key, fmt::format("must be a list of {} numbers", size));
-    for (Eigen::Index i = 0; i < size; ++i) v(i) = parse_number(n[static_cast<std::size_t>(i)], key);
+    for (Eigen::Index i = 0; i < size; ++i)
+      v(i) = parse_number(n[static_cast<std::size_t>(i)], key);
   }
   YAML::Node seq(YAML::NodeType::Sequence);
   seq.SetStyle(YAML::EmitterStyle::Flow);
@@ -156,7 +167,7 @@ Eigen::VectorXd Section::vector(const std::string& key, const Eigen::VectorXd& d
       const std::string e = check(v(i));
       if (!e.empty()) fail(key, e);
     }
-    seq.push_back(v(i));
+    seq.push_back(shortest(v(i)));
   }
   out_[key] = seq;
   return v;
@@ -172,7 +183,7 @@ Section Section::child(const std::string& key) {
   YAML::Node n = value(key);
   if (n.IsDefined() && !n.IsNull() && !n.IsMap()) fail(key, "must be a mapping of keys to values");
   out_[key] = YAML::Node(YAML::NodeType::Map);
-  return Section(n.IsDefined() ? n : YAML::Node(), key_path(key), src_, out_[key]);
+  return Section(n.IsDefined() ? n : YAML::Node(), key_path(key), src_, out_[key], line_of(key));
 }
 
 std::vector<Section> Section::list(const std::string& key) {
@@ -180,15 +191,18 @@ std::vector<Section> Section::list(const std::string& key) {
   YAML::Node n = value(key);
   std::vector<Section> items;
   YAML::Node seq(YAML::NodeType::Sequence);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
   if (n.IsDefined() && !n.IsNull()) {
     if (!n.IsSequence()) fail(key, "must be a list");
+    if (n.size() > 0) seq.SetStyle(YAML::EmitterStyle::Block);
     for (std::size_t i = 0; i < n.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
       seq.push_back(o);
     }
     out_[key] = seq;
     for (std::size_t i = 0; i < n.size(); ++i)
-      items.emplace_back(n[i], fmt::format("{}[{}]", key_path(key), i), src_, out_[key][i]);
+      items.emplace_back(n[i], fmt::format("{}[{}]", key_path(key), i), src_, out_[key][i],
+                         n[i].Mark().line + 1);
   } else {
     out_[key] = seq;
   }

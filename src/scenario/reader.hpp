@@ -36,7 +36,9 @@ Check in_range(double lo, double hi);
 
 class Section {
  public:
-  Section(YAML::Node node, std::string path, std::shared_ptr<const Source> src, YAML::Node out);
+  // key_line: line of this section's own key in its parent (reported for missing keys).
+  Section(YAML::Node node, std::string path, std::shared_ptr<const Source> src, YAML::Node out,
+          int key_line = 1);
 
   // Scalars. The default is used (and recorded) when the key is absent.
   double number(const std::string& key, double def, const Check& check = {});
@@ -72,6 +74,7 @@ class Section {
   std::shared_ptr<const Source> src_;
   YAML::Node out_;
   std::set<std::string> known_;
+  int key_line_ = 1;
 };
 
 // Loads a file; YAML syntax errors become ScenarioError with the file and line.

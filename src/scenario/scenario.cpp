@@ -47,7 +47,8 @@ void read_rates(Section& root, SingleLiftModel& m, std::uint64_t& seed, long lon
   m.rk45.rtol = sim.number("rtol", 1e-9, positive());
   m.rk45.atol = sim.number("atol", 1e-12, positive());
   const long s = sim.integer("seed", 1, 0, 2147483647);
-  seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override) : static_cast<std::uint64_t>(s);
+  seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override)
+                            : static_cast<std::uint64_t>(s);
   if (!is_multiple(r.duration, r.dt))
     sim.fail("duration", fmt::format("must be a whole number of physics steps dt = {} s (got {})",
                                      r.dt, r.duration));
@@ -65,7 +66,8 @@ void read_controller(Section c, SingleLiftModel& m) {
   m.controller = type == "none" ? ControllerKind::kNone : ControllerKind::kCh3;
   m.rates.control_period = c.number("period", 0.01, positive());
   check_period(c, "period", m.rates.control_period, m.rates.dt);
-  m.open_loop_force = c.vec3("open_loop_force", Eigen::Vector3d(0, 0, -(m.plant.m_c + m.plant.m_L) * m.plant.g));
+  m.open_loop_force =
+      c.vec3("open_loop_force", Eigen::Vector3d(0, 0, -(m.plant.m_c + m.plant.m_L) * m.plant.g));
   Ch3ControllerParams& p = m.ch3;
   p.yaw = c.number("yaw_deg", 0.0) * kDeg;
   // The controller's own model; defaults to the truth.
@@ -92,8 +94,8 @@ void read_controller(Section c, SingleLiftModel& m) {
   r.finish();
   Section t = c.child("trajectory");
   const std::string kind = t.choice("type", "waypoints", {"waypoints", "figure8"});
-  p.trajectory.kind = kind == "figure8" ? TrajectoryParams::Kind::kFigure8
-                                        : TrajectoryParams::Kind::kWaypoints;
+  p.trajectory.kind =
+      kind == "figure8" ? TrajectoryParams::Kind::kFigure8 : TrajectoryParams::Kind::kWaypoints;
   p.trajectory.accept_radius = t.number("accept_radius", p.trajectory.accept_radius, positive());
   for (Section w : t.list("waypoints")) {
     Waypoint wp;
@@ -206,8 +208,10 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   const double rate = log.number("rate_hz", 1.0 / m.rates.control_period, positive());
   m.rates.log_period = 1.0 / rate;
   if (!is_multiple(m.rates.log_period, m.rates.dt))
-    log.fail("rate_hz", fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
-                                    "(got {} Hz)", m.rates.dt, rate));
+    log.fail("rate_hz",
+             fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
+                         "(got {} Hz)",
+                         m.rates.dt, rate));
   log.finish();
   root.finish();
   return sc;
@@ -215,7 +219,6 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
 
 std::string resolved_yaml(const Scenario& s) {
   YAML::Emitter e;
-  e.SetDoublePrecision(17);
   e << s.resolved;
   return std::string(e.c_str()) + "\n";
 }

@@ -9,9 +9,9 @@ namespace slung {
 
 struct BacksteppingParams {
   KaneParams model;  // the controller's model: masses, wire length, d, epsilon (3.35)
-  Eigen::Vector3d K1 = Eigen::Vector3d::Constant(1.0);  // diag K1 (1/s)
+  Eigen::Vector3d K1 = Eigen::Vector3d::Constant(1.0);       // diag K1 (1/s)
   Vec5 K2 = (Vec5() << 6.0, 6.0, 6.0, 1.0, 1.0).finished();  // diag K2
-  double rho = 2.0;  // (3.49) wind-estimate gain
+  double rho = 2.0;                                          // (3.49) wind-estimate gain
 };
 
 // Explicit controller state: alpha_4:5 of (3.59) and the wind estimate w_hat of (3.49).

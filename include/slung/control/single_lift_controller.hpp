@@ -14,7 +14,7 @@ namespace slung {
 
 struct Waypoint {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();  // m, {n}
-  double hold = 0.0;  // s to stay after arrival before the next waypoint
+  double hold = 0.0;                            // s to stay after arrival before the next waypoint
 };
 
 // Gerono lemniscate x = a sin(w t), y = (b/2) sin(2 w t) about `center`, w = 2 pi / period,
@@ -41,7 +41,7 @@ struct Ch3ControllerParams {
   bool shaper_enabled = false;
   bool feedback_enabled = false;
   bool sigmoid_enabled = false;
-  double shaper_zeta = 0.0;  // damping ratio assumed by the shaper
+  double shaper_zeta = 0.0;        // damping ratio assumed by the shaper
   DelayedFeedbackParams feedback;  // omega_d and length filled from the controller model
   SigmoidParams sigmoid;
   double yaw = 0.0;  // rad, held
@@ -64,11 +64,11 @@ struct Ch3ControllerState {
   SigmoidSchedule sigmoid;
   BacksteppingState bs;
   // Signals of the last update, for logging.
-  Xi xi_raw = Xi::Zero();  // reference-model output
+  Xi xi_raw = Xi::Zero();                           // reference-model output
   Eigen::Vector3d ref_j = Eigen::Vector3d::Zero();  // its jerk (m/s^3)
-  Xi xi_I = Xi::Zero();    // after the shaper
-  Xi xi_D = Xi::Zero();    // delayed feedback
-  Xi xi = Xi::Zero();      // what the tracking controller follows
+  Xi xi_I = Xi::Zero();                             // after the shaper
+  Xi xi_D = Xi::Zero();                             // delayed feedback
+  Xi xi = Xi::Zero();                               // what the tracking controller follows
   Eigen::Vector3d x_d = Eigen::Vector3d::Zero();
   double gain = 0.0;  // S(p_k)
   Eigen::Vector3d F = Eigen::Vector3d::Zero();

@@ -1,7 +1,8 @@
 // Kane model of a multirotor with a point-mass load on a rigid wire from its centre of gravity,
 // thesis (3.29)-(3.36). Generalized coordinates eta = [p (m, {n} NED), phi_L, theta_L (rad)],
 // velocities nu = [v (m/s, {n}), phi_L', theta_L' (rad/s)]. Load position
-//   p_L = p + L [sin th, -sin ph cos th, cos ph cos th]   (ph = phi_L about x, th = theta_L about y).
+//   p_L = p + L [sin th, -sin ph cos th, cos ph cos th]   (ph = phi_L about x, th = theta_L about
+//   y).
 // M*, C* are derived here (the printed (3.31)-(3.32) are garbled): see docs/seed-notes.md.
 #pragma once
 
@@ -14,21 +15,21 @@ using Mat5 = Eigen::Matrix<double, 5, 5>;
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 
 struct KaneParams {
-  double m_c = 2.5;      // multirotor mass (kg)
-  double m_L = 0.25;     // load mass (kg)
-  double L = 4.2;        // wire length (m)
-  double d = 0.0;        // linear swing damping on phi_L', theta_L' (N m s/rad), D = diag(0,0,0,d,d)
+  double m_c = 2.5;   // multirotor mass (kg)
+  double m_L = 0.25;  // load mass (kg)
+  double L = 4.2;     // wire length (m)
+  double d = 0.0;     // linear swing damping on phi_L', theta_L' (N m s/rad), D = diag(0,0,0,d,d)
   double epsilon = 0.0;  // singularity-avoidance term of (3.35)-(3.36) (kg m^2); 0 = exact model
   double g = 9.81;       // gravity (m/s^2), +z in NED
 };
 
 // Model terms at one configuration.
 struct KaneTerms {
-  Mat5 M;      // (3.31)/(3.35) inertia matrix
-  Mat5 C;      // (3.32)/(3.36) Coriolis/centripetal matrix (Christoffel), columns 1-3 zero
-  Vec5 G;      // (3.30) gravity vector (left-hand side)
-  Mat32 J;     // d p_L / d(phi_L, theta_L)
-  Mat32 Jdot;  // time derivative of J
+  Mat5 M;               // (3.31)/(3.35) inertia matrix
+  Mat5 C;               // (3.32)/(3.36) Coriolis/centripetal matrix (Christoffel), columns 1-3 zero
+  Vec5 G;               // (3.30) gravity vector (left-hand side)
+  Mat32 J;              // d p_L / d(phi_L, theta_L)
+  Mat32 Jdot;           // time derivative of J
   Eigen::Vector3d r_L;  // p_L - p (m)
 };
 

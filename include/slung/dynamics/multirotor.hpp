@@ -18,10 +18,10 @@ inline Vec3 drag_force(const DragParams& d, const Vec3& v_rel) {
 
 // Defaults: the Ch. 2 hexacopter (about 2.5 kg with avionics).
 struct MultirotorParams {
-  double mass = 2.5;                          // kg
-  Vec3 inertia = Vec3(0.035, 0.035, 0.06);    // principal inertia about the CG (kg m^2), {b}
-  double thrust_min = 0.5;                    // N
-  double thrust_max = 60.0;                   // N (six motors, about 1 kgf each)
+  double mass = 2.5;                        // kg
+  Vec3 inertia = Vec3(0.035, 0.035, 0.06);  // principal inertia about the CG (kg m^2), {b}
+  double thrust_min = 0.5;                  // N
+  double thrust_max = 60.0;                 // N (six motors, about 1 kgf each)
   DragParams drag{0.0, 0.06};
 };
 
@@ -32,9 +32,9 @@ enum class AutopilotMode {
 
 struct AutopilotParams {
   AutopilotMode mode = AutopilotMode::kAttitude;
-  double bandwidth = 12.0;    // attitude response natural frequency (rad/s)
-  double damping = 0.9;       // attitude response damping ratio
-  double tilt_max = 0.61;     // maximum tilt of the thrust axis from vertical (rad)
+  double bandwidth = 12.0;  // attitude response natural frequency (rad/s)
+  double damping = 0.9;     // attitude response damping ratio
+  double tilt_max = 0.61;   // maximum tilt of the thrust axis from vertical (rad)
 };
 
 // What the autopilot holds between two commands.
@@ -64,6 +64,8 @@ inline Vec3 angular_acceleration(const MultirotorParams& mr, const Vec3& omega, 
 }
 
 // Rotor force in {n}: R(q) [0, 0, -T].
-inline Vec3 rotor_force(const Quat& q, double thrust) { return q * Vec3(0.0, 0.0, -thrust); }
+inline Vec3 rotor_force(const Quat& q, double thrust) {
+  return q * Vec3(0.0, 0.0, -thrust);
+}
 
 }  // namespace slung

@@ -10,14 +10,14 @@
 namespace slung {
 
 struct GustParams {
-  double start = 0.0;                              // s
-  double duration = 1.0;                           // s
+  double start = 0.0;                                   // s
+  double duration = 1.0;                                // s
   Eigen::Vector3d amplitude = Eigen::Vector3d::Zero();  // peak velocity (m/s)
 };
 
 struct DrydenParams {
   bool enabled = false;
-  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();       // intensity per axis (m/s)
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();         // intensity per axis (m/s)
   Eigen::Vector3d length = Eigen::Vector3d(200, 200, 50);  // scale lengths L_u, L_v, L_w (m)
   double airspeed = 5.0;  // speed at which the frozen field is carried past the vehicle (m/s)
 };

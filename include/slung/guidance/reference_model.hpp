@@ -10,7 +10,7 @@ namespace slung {
 
 struct ReferenceModelParams {
   double omega = 2.5;   // rad/s
-  double zeta = 1.5;  // >= 1.5 keeps the velocity loop of the cascade non-oscillatory
+  double zeta = 1.5;    // >= 1.5 keeps the velocity loop of the cascade non-oscillatory
   double v_max = 4.0;   // m/s
   double a_max = 7.0;   // m/s^2
   double j_max = 10.0;  // m/s^3

@@ -57,8 +57,8 @@ inline Quat quat_from_euler(double phi, double theta, double psi) {
 inline Eigen::Vector4d quat_derivative(const Eigen::Vector4d& q_wxyz, const Vec3& omega_b) {
   const double w = q_wxyz(0), x = q_wxyz(1), y = q_wxyz(2), z = q_wxyz(3);
   const double p = omega_b.x(), q = omega_b.y(), r = omega_b.z();
-  return 0.5 * Eigen::Vector4d(-x * p - y * q - z * r, w * p + y * r - z * q,
-                               w * q - x * r + z * p, w * r + x * q - y * p);
+  return 0.5 * Eigen::Vector4d(-x * p - y * q - z * r, w * p + y * r - z * q, w * q - x * r + z * p,
+                               w * r + x * q - y * p);
 }
 
 // Exact rotation by a constant body rate over dt (exponential map), for attitude propagation.

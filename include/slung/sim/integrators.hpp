@@ -54,8 +54,8 @@ void rk45_advance(F&& f, double t, X& x, double span, double& h, const Rk45Optio
   constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                    b6 = 11.0 / 84;
   // Error coefficients: b (5th order) minus b* (4th order).
-  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
-                   e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                   e6 = 22.0 / 525, e7 = -1.0 / 40;
   const double t_end = t + span;
   X k1, k2, k3, k4, k5, k6, k7, y, err;
   h = std::clamp(h, opt.h_min, span);

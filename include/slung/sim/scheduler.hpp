@@ -7,8 +7,8 @@
 namespace slung {
 
 struct SimRates {
-  double dt = 0.001;           // physics step (s)
-  double duration = 40.0;      // simulated time (s)
+  double dt = 0.001;             // physics step (s)
+  double duration = 40.0;        // simulated time (s)
   double control_period = 0.01;  // s
   double sensor_period = 0.01;   // s
   double log_period = 0.01;      // s
@@ -23,7 +23,9 @@ struct SchedulerDividers {
 };
 
 // Nearest whole number of steps; is_multiple() tells whether the period really is one.
-inline long steps_of(double period, double dt) { return std::lround(period / dt); }
+inline long steps_of(double period, double dt) {
+  return std::lround(period / dt);
+}
 inline bool is_multiple(double period, double dt) {
   const double n = period / dt;
   return std::lround(n) >= 1 && std::abs(n - static_cast<double>(std::lround(n))) < 1e-6;

@@ -21,14 +21,14 @@ struct SingleLiftInitial {
   Eigen::Vector3d p = Eigen::Vector3d(0, 0, -10);  // m, {n}
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   double phi_L = 0.0, theta_L = 0.0, dphi_L = 0.0, dtheta_L = 0.0;  // rad, rad/s
-  double yaw = 0.0;  // rad
+  double yaw = 0.0;                                                 // rad
 };
 
 enum class ControllerKind { kNone, kCh3 };
 
 struct SingleLiftModel {
-  KaneParams plant;                 // true masses, wire, pivot damping
-  MultirotorParams uav;             // inertia, thrust limits, drag; uav.mass == plant.m_c
+  KaneParams plant;      // true masses, wire, pivot damping
+  MultirotorParams uav;  // inertia, thrust limits, drag; uav.mass == plant.m_c
   AutopilotParams autopilot;
   DragParams load_drag{0.0, 0.005};
   WindParams wind;

@@ -1,0 +1,147 @@
+// Scenario validation: every bad input is one clear line naming file, line and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scenario/scenario.hpp"
+
+using namespace slung::scenario;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kBase = R"(name: t
+sim:
+  duration: 2
+  dt: 0.001
+uav:
+  mass: 2.5
+load:
+  mass: 0.25
+  length: 4.2
+controller:
+  period: 0.01
+  trajectory:
+    waypoints:
+      - {p: [1, 0, -10]}
+)";
+
+std::string write(const std::string& name, const std::string& text) {
+  fs::create_directories(SLUNG_TEST_TMP);
+  const std::string path = std::string(SLUNG_TEST_TMP) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto i = s.find(from);
+  EXPECT_NE(i, std::string::npos) << from;
+  return s.replace(i, from.size(), to);
+}
+
+// The error message for a document, or "" when it loads.
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  const std::string f = write("case.yaml", text);
+  try {
+    load_scenario(f, sets);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string file() {
+  return std::string(SLUNG_TEST_TMP) + "/case.yaml";
+}
+
+}  // namespace
+
+TEST(Scenario, BaseLoads) {
+  EXPECT_EQ(error_of(kBase), "");
+}
+
+TEST(Scenario, NegativeMassNamesFileLineKey) {
+  EXPECT_EQ(error_of(replace(kBase, "mass: 2.5", "mass: -1")),
+            file() + ":6: key 'uav.mass': must be > 0 (got -1)");
+}
+
+TEST(Scenario, ZeroLength) {
+  EXPECT_EQ(error_of(replace(kBase, "length: 4.2", "length: 0")),
+            file() + ":9: key 'load.length': must be > 0 (got 0)");
+}
+
+TEST(Scenario, UnknownKeySuggestsNearest) {
+  EXPECT_EQ(error_of(replace(kBase, "  mass: 2.5", "  mass: 2.5\n  inertai: [0.03, 0.03, 0.05]")),
+            file() + ":7: key 'uav.inertai': unknown key (did you mean 'uav.inertia'?)");
+  EXPECT_EQ(error_of(replace(kBase, "sim:", "simm: {}\nsim:")),
+            file() + ":2: key 'simm': unknown key (did you mean 'sim'?)");
+}
+
+TEST(Scenario, WrongType) {
+  EXPECT_EQ(error_of(replace(kBase, "mass: 2.5", "mass: heavy")),
+            file() + ":6: key 'uav.mass': must be a number (got 'heavy')");
+  EXPECT_EQ(error_of(replace(kBase, "mass: 2.5", "mass: [1, 2]")),
+            file() + ":6: key 'uav.mass': must be a number");
+  EXPECT_EQ(
+      error_of(replace(kBase, "  period: 0.01", "  period: 0.01\n  shaper: {enabled: maybe}")),
+      file() + ":12: key 'controller.shaper.enabled': must be true or false (got 'maybe')");
+}
+
+TEST(Scenario, MissingRequiredKey) {
+  EXPECT_EQ(error_of(replace(kBase, "  length: 4.2\n", "")),
+            file() + ":7: key 'load.length': is required");
+}
+
+TEST(Scenario, NonFiniteNumbers) {
+  EXPECT_EQ(error_of(replace(kBase, "mass: 2.5", "mass: .nan")),
+            file() + ":6: key 'uav.mass': must be a finite number (got '.nan')");
+  EXPECT_EQ(error_of(replace(kBase, "length: 4.2", "length: .inf")),
+            file() + ":9: key 'load.length': must be a finite number (got '.inf')");
+}
+
+TEST(Scenario, ControllerPeriodMustBeMultipleOfDt) {
+  EXPECT_EQ(error_of(replace(kBase, "period: 0.01", "period: 0.0105")),
+            file() +
+                ":11: key 'controller.period': must be a whole multiple of the physics step "
+                "sim.dt = 0.001 s (got 0.0105)");
+}
+
+TEST(Scenario, BadChoice) {
+  EXPECT_EQ(error_of(replace(kBase, "  dt: 0.001", "  dt: 0.001\n  integrator: euler")),
+            file() + ":5: key 'sim.integrator': must be one of rk4, rk45 (got 'euler')");
+}
+
+TEST(Scenario, InvalidYamlSyntax) {
+  const std::string e = error_of("sim: {duration: 2\nuav: [\n");
+  EXPECT_EQ(e.rfind(file() + ":", 0), 0u) << e;
+  EXPECT_NE(e.find("invalid YAML"), std::string::npos) << e;
+}
+
+TEST(Scenario, OverridesApplyAndAreReportedAsSuch) {
+  const std::string f = write("case.yaml", kBase);
+  const Scenario s = load_scenario(f, {"uav.mass=2.2", "controller.model.load_mass=0.325"});
+  EXPECT_DOUBLE_EQ(s.single_lift.plant.m_c, 2.2);
+  EXPECT_DOUBLE_EQ(s.single_lift.ch3.backstepping.model.m_L, 0.325);
+  EXPECT_DOUBLE_EQ(s.single_lift.plant.m_L, 0.25);
+  EXPECT_EQ(error_of(kBase, {"uav.mass=-1"}),
+            file() + ": --set uav.mass: key 'uav.mass': must be > 0 (got -1)");
+  EXPECT_EQ(error_of(kBase, {"uav.mas=2"}),
+            file() + ": --set uav.mas: key 'uav.mas': unknown key (did you mean 'uav.mass'?)");
+}
+
+// The resolved scenario (defaults filled in) loads back to the same resolved scenario.
+TEST(Scenario, ResolvedScenarioRoundTrips) {
+  const std::string f = write("case.yaml", kBase);
+  const Scenario a = load_scenario(f, {});
+  const std::string text = resolved_yaml(a);
+  EXPECT_NE(text.find("bandwidth"), std::string::npos);  // a default that was filled in
+  const Scenario b = load_scenario(write("resolved.yaml", text), {});
+  EXPECT_EQ(resolved_yaml(b), text);
+  EXPECT_DOUBLE_EQ(b.single_lift.autopilot.bandwidth, a.single_lift.autopilot.bandwidth);
+}
+
+TEST(Scenario, EditDistance) {
+  EXPECT_EQ(edit_distance("mass", "mas"), 1u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+}

@@ -1,0 +1,95 @@
+// The bundled Chapter 3 scenarios, run end to end through the run driver, measured against
+// the figures of the foundation issue.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/run.hpp"
+
+using namespace slung;
+namespace fs = std::filesystem;
+
+namespace {
+
+io::RunResult run(const std::string& name, const std::vector<std::string>& sets = {},
+                  const std::string& tag = "") {
+  const auto sc = scenario::load_scenario(io::bundled_scenario_dir() + "/" + name + ".yaml", sets);
+  const std::string out = std::string(SLUNG_TEST_TMP) + "/runs/" + name + tag;
+  auto res = io::run_scenario(sc, {out, false});
+  EXPECT_TRUE(res.ok) << res.error;
+  return res;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void print(const std::string& what, double v) {
+  std::printf("[measured] %s = %.6g\n", what.c_str(), v);
+}
+
+}  // namespace
+
+// ch3_step: the wind estimate converges to the true disturbance within 2 %, hover error RMS over
+// the last 10 s < 2 cm, and the reference stays inside its speed/acceleration/jerk limits.
+TEST(Ch3Runs, StepTracksAndEstimatesWind) {
+  const auto m = run("ch3_step").metrics;
+  print("ch3_step disturbance_estimate_error_pct", m.at("disturbance_estimate_error_pct"));
+  print("ch3_step hover_error_rms_last10s_m", m.at("hover_error_rms_last10s_m"));
+  EXPECT_LT(m.at("disturbance_estimate_error_pct"), 2.0);
+  EXPECT_LT(m.at("hover_error_rms_last10s_m"), 0.02);
+  EXPECT_LE(m.at("ref_speed_limit_ratio"), 1.0);
+  EXPECT_LE(m.at("ref_accel_limit_ratio"), 1.0);
+  EXPECT_LE(m.at("ref_jerk_limit_ratio"), 1.0);
+  EXPECT_GT(m.at("ref_speed_limit_ratio"), 0.99);  // the 4 m/s setpoint of Table 3.1 is reached
+}
+
+// Swing damping: residual swing in the 10 s after the stop at least 80 % below the undamped
+// step; swing RMS about the quasi-static angle over the figure-8 at least 50 % below.
+TEST(Ch3Runs, SwingDampingReducesSwing) {
+  const auto a = run("ch3_step").metrics, b = run("ch3_step_damped").metrics;
+  const double step_red =
+      1 - b.at("residual_swing_amplitude_rad") / a.at("residual_swing_amplitude_rad");
+  print("step residual swing reduction", step_red);
+  EXPECT_GE(step_red, 0.80);
+  EXPECT_GE(a.at("residual_swing_window_s"), 10.0);
+  EXPECT_GE(b.at("residual_swing_window_s"), 10.0);
+  const auto c = run("ch3_figure8").metrics, d = run("ch3_figure8_damped").metrics;
+  const double f8_red = 1 - d.at("swing_rms_rad") / c.at("swing_rms_rad");
+  print("figure-8 swing RMS reduction", f8_red);
+  EXPECT_GE(f8_red, 0.50);
+  // The price: the shaper's lag (about t2 / 2 = pi / (2 w_d)), not a loss of tracking.
+  EXPECT_GT(b.at("lag_s") - a.at("lag_s"), 0.8);
+  EXPECT_LT(b.at("lag_s") - a.at("lag_s"), 1.3);
+  EXPECT_LT(d.at("tracking_error_rms_m"), 0.1);
+}
+
+// Wrong controller model (load mass +30 %, wire -20 %): the step stays stable and accurate.
+TEST(Ch3Runs, RobustToModelError) {
+  for (const char* name : {"ch3_step", "ch3_step_damped"}) {
+    const auto m =
+        run(name, {"controller.model.load_mass=0.325", "controller.model.length=3.36"}, "_robust")
+            .metrics;
+    print(std::string(name) + " robust tracking_error_max_m", m.at("tracking_error_max_m"));
+    EXPECT_LT(m.at("tracking_error_max_m"), 0.5) << name;
+    EXPECT_LT(m.at("hover_error_rms_last10s_m"), 0.05) << name;
+  }
+}
+
+// Same scenario and seed: byte-identical log.csv.
+TEST(Ch3Runs, Deterministic) {
+  const std::vector<std::string> sets{"wind.dryden.enabled=true",
+                                      "wind.dryden.sigma=[0.5,0.5,0.2]"};
+  run("ch3_step_damped", sets, "_det_a");
+  run("ch3_step_damped", sets, "_det_b");
+  const fs::path base = fs::path(SLUNG_TEST_TMP) / "runs";
+  const std::string a = slurp(base / "ch3_step_damped_det_a/log.csv");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, slurp(base / "ch3_step_damped_det_b/log.csv"));
+}
