@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -179,6 +180,8 @@ TEST(Kane, FixedBasePendulumPeriod) {
   }
   const double T = zero_crossing_period(ts, th);
   const double T0 = 2 * std::numbers::pi * std::sqrt(k.L / k.g);
+  std::printf("[measured] fixed-base period %.6f s vs 2 pi sqrt(L/g) = %.6f s (%+.4f %%)\n", T, T0,
+              100 * (T / T0 - 1));
   EXPECT_NEAR(T / T0, 1.0, 0.005);
 }
 
@@ -194,7 +197,11 @@ TEST(Kane, FreeBasePendulumPeriod) {
     ASSERT_FALSE(sim.step().has_value());
   }
   const double w = std::sqrt(9.81 / 4.2 * (1 + 0.25 / 2.5));
-  EXPECT_NEAR(zero_crossing_period(ts, th) / (2 * std::numbers::pi / w), 1.0, 0.005);
+  const double T = zero_crossing_period(ts, th), T0 = 2 * std::numbers::pi / w;
+  std::printf(
+      "[measured] free-base period %.6f s vs 2 pi / sqrt((g/L)(1 + mL/mc)) = %.6f s (%+.4f %%)\n",
+      T, T0, 100 * (T / T0 - 1));
+  EXPECT_NEAR(T / T0, 1.0, 0.005);
 }
 
 // Passive energy (kinetic + gravity - F.p for a constant F, no damping, no wind) drifts less
@@ -221,6 +228,8 @@ TEST(Kane, PassiveEnergyDrift) {
   }
   // Relative to the mechanical energy scale of the swing and motion.
   const double scale = std::abs(E0);
+  std::printf("[measured] passive energy drift over 60 s (RK4, 1 ms): %.3e relative\n",
+              worst / scale);
   EXPECT_LT(worst / scale, 1e-8) << "E0 = " << E0;
 }
 
@@ -239,6 +248,8 @@ TEST(Kane, Rk4ConvergenceOrder) {
   const double e2 = (final_state(0.025) - ref).head<10>().norm();
   const double e3 = (final_state(0.0125) - ref).head<10>().norm();
   const double o1 = std::log2(e1 / e2), o2 = std::log2(e2 / e3);
+  std::printf("[measured] RK4 observed order %.3f (dt 0.05 -> 0.025), %.3f (0.025 -> 0.0125)\n", o1,
+              o2);
   EXPECT_GE(o1, 3.8);
   EXPECT_LE(o1, 4.2);
   EXPECT_GE(o2, 3.8);

@@ -27,9 +27,15 @@ controller:
       - {p: [1, 0, -10]}
 )";
 
+// Each test has its own folder: ctest runs tests as parallel processes.
+std::string dir() {
+  return std::string(SLUNG_TEST_TMP) + "/scenario_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
 std::string write(const std::string& name, const std::string& text) {
-  fs::create_directories(SLUNG_TEST_TMP);
-  const std::string path = std::string(SLUNG_TEST_TMP) + "/" + name;
+  fs::create_directories(dir());
+  const std::string path = dir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -52,7 +58,7 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 }
 
 std::string file() {
-  return std::string(SLUNG_TEST_TMP) + "/case.yaml";
+  return dir() + "/case.yaml";
 }
 
 }  // namespace

@@ -17,7 +17,10 @@ namespace {
 io::RunResult run(const std::string& name, const std::vector<std::string>& sets = {},
                   const std::string& tag = "") {
   const auto sc = scenario::load_scenario(io::bundled_scenario_dir() + "/" + name + ".yaml", sets);
-  const std::string out = std::string(SLUNG_TEST_TMP) + "/runs/" + name + tag;
+  // One folder per test: ctest runs tests as parallel processes.
+  const std::string out = std::string(SLUNG_TEST_TMP) + "/runs_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/" +
+                          name + tag;
   auto res = io::run_scenario(sc, {out, false});
   EXPECT_TRUE(res.ok) << res.error;
   return res;
@@ -88,7 +91,7 @@ TEST(Ch3Runs, Deterministic) {
                                       "wind.dryden.sigma=[0.5,0.5,0.2]"};
   run("ch3_step_damped", sets, "_det_a");
   run("ch3_step_damped", sets, "_det_b");
-  const fs::path base = fs::path(SLUNG_TEST_TMP) / "runs";
+  const fs::path base = fs::path(SLUNG_TEST_TMP) / "runs_Deterministic";
   const std::string a = slurp(base / "ch3_step_damped_det_a/log.csv");
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, slurp(base / "ch3_step_damped_det_b/log.csv"));
