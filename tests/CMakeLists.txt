@@ -14,6 +14,8 @@ gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(slung_alloc_test test_alloc.cpp)
 target_link_libraries(slung_alloc_test PRIVATE slung_core GTest::gtest_main slung_warnings)
+# GCC cannot see that the replaced operator new and delete pair malloc with free.
+target_compile_options(slung_alloc_test PRIVATE -Wno-mismatched-new-delete)
 gtest_discover_tests(slung_alloc_test DISCOVERY_TIMEOUT 60)
 
 # The command line end to end: every bundled scenario through check-run --newton, determinism,
