@@ -4,5 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j "$(nproc)"
+cmake --build build -j "$(nproc)" --target slung
 ./build/slung run scenarios/ch3_step_damped.yaml --out runs/ch3_step_damped
