@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
+#include "slung/sim/multibody_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
 namespace {
@@ -81,4 +83,65 @@ TEST(NoAllocation, CounterSeesAllocations) {
   auto* v = new std::vector<double>(100);
   delete v;
   EXPECT_GE(g_allocs.load() - before, 2);
+}
+
+namespace {
+
+// Three multirotors and a load; one cable starts slack so the snap (impulse) path runs too.
+MultibodySimModel three_lift(bool rigid_load) {
+  MultibodySimModel w;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0944 * k;
+    MbUav u;
+    u.body = k;
+    u.autopilot.mode = k == 0 ? AutopilotMode::kAttitude : AutopilotMode::kIdealForce;
+    w.uavs.push_back(u);
+    w.mb.bodies.push_back({"uav", BodyKind::kRigid, u.params.mass, u.params.inertia});
+    MbInitialBody in;
+    in.p = Eigen::Vector3d(1.5 * std::cos(a), 1.5 * std::sin(a), -10);
+    w.initial.push_back(in);
+    CableSpec c;
+    c.body_a = k;
+    c.body_b = 3;
+    c.r_a = Eigen::Vector3d(0, 0, 0.1);
+    c.length = k == 2 ? 2.2 : 2.0;
+    c.kind = k == 1 ? CableKind::kElastic : CableKind::kRigid;
+    c.stiffness = 2000;
+    c.damping = 20;
+    w.mb.cables.push_back(c);
+  }
+  w.initially_slack = {false, false, true};
+  w.mb.bodies.push_back({"load", rigid_load ? BodyKind::kRigid : BodyKind::kPoint, 0.5,
+                         Eigen::Vector3d(0.02, 0.02, 0.02)});
+  MbInitialBody load;
+  load.p = Eigen::Vector3d(0, 0, -10 + 0.1 + std::sqrt(4.0 - 2.25));
+  w.initial.push_back(load);
+  w.load = 3;
+  w.controller = MbControllerKind::kCancelConstraint;
+  w.wind.mean = Eigen::Vector3d(1, 2, 0);
+  w.rates.duration = 3.0;
+  return w;
+}
+
+void expect_no_allocation_mb(const MultibodySimModel& m) {
+  MultibodySim sim(m, 3);
+  std::vector<double> row(sim.columns().size());
+  const long before = g_allocs.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  while (!sim.done()) {
+    if (sim.log_due()) sim.log_row(row.data());
+    ASSERT_FALSE(sim.step().has_value());
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_GT(sim.state().snaps, 0);  // the slack cable snapped taut inside the guarded loop
+}
+
+}  // namespace
+
+TEST(NoAllocation, MultibodyPointLoad) {
+  expect_no_allocation_mb(three_lift(false));
+}
+TEST(NoAllocation, MultibodyRigidLoad) {
+  expect_no_allocation_mb(three_lift(true));
 }

@@ -151,3 +151,59 @@ TEST(Scenario, EditDistance) {
   EXPECT_EQ(edit_distance("mass", "mas"), 1u);
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
 }
+
+namespace {
+
+const char* kMultibody = R"(model: multibody
+sim: {duration: 1, dt: 0.001}
+uavs:
+  - mass: 2.5
+    initial: {p: [1.5, 0, -10]}
+  - mass: 2.5
+    initial: {p: [-1.5, 0, -10]}
+load:
+  mass: 0.5
+  initial: {p: [0, 0, -8]}
+cables:
+  - {from: uav1, to: load, length: 2.5}
+  - {from: uav2, to: load, length: 2.5}
+)";
+
+}  // namespace
+
+TEST(Scenario, MultibodyLoads) {
+  EXPECT_EQ(error_of(kMultibody), "");
+  const Scenario s = load_scenario(write("mb.yaml", kMultibody), {});
+  EXPECT_EQ(s.family, "multibody");
+  EXPECT_EQ(s.multibody.uavs.size(), 2u);
+  EXPECT_EQ(s.multibody.mb.cables.size(), 2u);
+  EXPECT_EQ(s.multibody.mb.cables[1].body_a, 1);
+  EXPECT_EQ(s.multibody.mb.cables[1].body_b, 2);
+}
+
+TEST(Scenario, MultibodyUnknownBodyIsNamed) {
+  EXPECT_EQ(error_of(replace(kMultibody, "{from: uav2, to: load", "{from: uav3, to: load")),
+            file() + ":13: key 'cables[1].from': unknown body 'uav3' (bodies: uav1..uav2, load)");
+}
+
+TEST(Scenario, MultibodyInitialDistanceChecked) {
+  // 2.5 m apart on a 2 m rigid cable: cannot be.
+  EXPECT_EQ(error_of(replace(kMultibody, "{from: uav1, to: load, length: 2.5}",
+                             "{from: uav1, to: load, length: 2.0}")),
+            file() +
+                ":12: key 'cables[0].length': the initial distance between the attachment "
+                "points, 2.5 m, exceeds the cable length 2 m (a rigid cable cannot stretch)");
+  // Shorter than the cable: must be marked slack.
+  const std::string shorter = replace(kMultibody, "{from: uav1, to: load, length: 2.5}",
+                                      "{from: uav1, to: load, length: 3.0}");
+  EXPECT_EQ(error_of(shorter),
+            file() +
+                ":12: key 'cables[0].length': the initial distance between the attachment "
+                "points, 2.5 m, is shorter than the cable length 3 m: set slack: true, or fix "
+                "the initial positions");
+  EXPECT_EQ(error_of(replace(shorter, "length: 3.0}", "length: 3.0, slack: true}")), "");
+  // An elastic cable may start stretched.
+  EXPECT_EQ(error_of(replace(kMultibody, "{from: uav1, to: load, length: 2.5}",
+                             "{from: uav1, to: load, length: 2.4, kind: elastic}")),
+            "");
+}

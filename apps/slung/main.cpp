@@ -27,6 +27,10 @@ std::string resolve_scenario(const std::string& arg) {
                   arg));
 }
 
+double duration_of(const slung::scenario::Scenario& sc) {
+  return sc.family == "multibody" ? sc.multibody.rates.duration : sc.single_lift.rates.duration;
+}
+
 int cmd_run(const std::string& file, std::string out, long long seed,
             const std::vector<std::string>& sets) {
   const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets, seed);
@@ -39,7 +43,7 @@ int cmd_run(const std::string& file, std::string out, long long seed,
   fmt::print(
       "wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
       "{:.2f} s\n",
-      out, res.physics_steps, sc.single_lift.rates.duration, res.wall_time_s);
+      out, res.physics_steps, duration_of(sc), res.wall_time_s);
   return 0;
 }
 
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(file, out, seed, sets);
     if (val->parsed()) {
       const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
-      fmt::print("{}: ok ({}, {} s)\n", sc.file, sc.name, sc.single_lift.rates.duration);
+      fmt::print("{}: ok ({}, {}, {} s)\n", sc.file, sc.name, sc.family, duration_of(sc));
       return 0;
     }
     return cmd_list();

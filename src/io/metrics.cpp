@@ -168,4 +168,56 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   return m;
 }
 
+Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
+  Metrics out;
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  if (n == 0) return out;
+  double len_err = 0, tmax = 0;
+  for (std::size_t i = 0; i < m.mb.cables.size(); ++i) {
+    const std::string c = "cable" + std::to_string(i + 1);
+    const auto &len = s[c + ".length"], &taut = s[c + ".taut"], &ten = s[c + ".tension"];
+    for (std::size_t k = 0; k < n; ++k) {
+      if (m.mb.cables[i].kind == CableKind::kRigid && taut[k] > 0.5)
+        len_err = std::max(len_err, std::abs(len[k] - m.mb.cables[i].length));
+      tmax = std::max(tmax, ten[k]);
+    }
+  }
+  out["cable_length_error_max_m"] = len_err;
+  out["tension_max_n"] = tmax;
+  // Alignment of each multirotor's body z axis with its (first) cable over the last second.
+  double worst_align = 0;
+  for (std::size_t k = 0; k < m.uavs.size(); ++k) {
+    int cable = -1;
+    bool at_a = true;
+    for (std::size_t i = 0; i < m.mb.cables.size() && cable < 0; ++i) {
+      if (m.mb.cables[i].body_a == m.uavs[k].body) cable = static_cast<int>(i);
+      if (m.mb.cables[i].body_b == m.uavs[k].body) cable = static_cast<int>(i), at_a = false;
+    }
+    const Vector3 r = at_a ? Vector3{m.mb.cables[cable < 0 ? 0 : cable].r_a.x(),
+                                     m.mb.cables[cable < 0 ? 0 : cable].r_a.y(),
+                                     m.mb.cables[cable < 0 ? 0 : cable].r_a.z()}
+                           : Vector3{0, 0, 0};
+    if (cable < 0 || std::hypot(r[0], r[1], r[2]) == 0) continue;
+    const std::string u = "uav" + std::to_string(k + 1), c = "cable" + std::to_string(cable + 1);
+    const Col3 a(s, c + ".a"), b(s, c + ".b");
+    double sum = 0, cnt = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (t[i] < t.back() - 1.0) continue;
+      const Eigen::Matrix3d R =
+          rotation_zyx(s[u + ".att.roll"][i], s[u + ".att.pitch"][i], s[u + ".att.yaw"][i]);
+      const Eigen::Vector3d zb = R * Eigen::Vector3d(r[0], r[1], r[2]).normalized();
+      Eigen::Vector3d w((*b.x)[i] - (*a.x)[i], (*b.y)[i] - (*a.y)[i], (*b.z)[i] - (*a.z)[i]);
+      if (!at_a) w = -w;
+      sum += std::acos(std::clamp(zb.dot(w.normalized()), -1.0, 1.0));
+      cnt += 1;
+    }
+    const double deg = cnt > 0 ? sum / cnt * 180.0 / 3.141592653589793 : 0.0;
+    out[u + "_wire_alignment_error_deg"] = deg;
+    worst_align = std::max(worst_align, deg);
+  }
+  out["wire_alignment_error_max_deg"] = worst_align;
+  return out;
+}
+
 }  // namespace slung::io

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "slung/sim/multibody_sim.hpp"
+
 namespace slung::io {
 
 // Columns of a run held in memory, by name.
@@ -25,5 +27,9 @@ struct ReferenceLimits {
 };
 
 Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim);
+
+// Multibody family: cable length error of taut rigid cables, tensions, and how well each
+// multirotor's body z axis lines up with its cable at the end (Section 4.4.3, Figure 4.4).
+Metrics multibody_metrics(const Series& s, const MultibodySimModel& m);
 
 }  // namespace slung::io

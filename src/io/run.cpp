@@ -82,27 +82,38 @@ class Progress {
 
 }  // namespace
 
-RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const fs::path out(opt.out_dir);
-  fs::create_directories(out);
-  RunResult res;
+namespace {
 
-  SingleLiftSim sim(s.single_lift, s.seed);
-  const std::vector<std::string> names = SingleLiftSim::columns();
-  Series series;
-  series.names = names;
-  series.cols.assign(names.size(), {});
+// Events the driver reads off the state between steps.
+struct EventLog {
+  nlohmann::json list = nlohmann::json::array();
+  std::vector<unsigned char> prev_active;
+  void watch(const SingleLiftSim&) {}
+  void watch(const MultibodySim& sim) {
+    const auto& a = sim.state().active;
+    if (prev_active.empty()) prev_active.assign(a.begin(), a.end());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] == prev_active[i] || sim.model().mb.cables[i].kind != CableKind::kRigid) continue;
+      list.push_back({{"t", sim.state().t},
+                      {"kind", a[i] ? "taut" : "slack"},
+                      {"what", "cable" + std::to_string(i + 1)}});
+      prev_active[i] = a[i];
+    }
+  }
+};
+
+// The common loop: log at log ticks, step, stop at the end or at the first failure.
+template <class Sim>
+void run_loop(Sim& sim, const std::vector<std::string>& names, AtomicFile& log, Series& series,
+              EventLog& events, const RunOptions& opt, RunResult& res) {
   std::vector<double> row(names.size());
   fmt::memory_buffer line;
-
-  AtomicFile log(out / "log.csv");
-  {
-    std::string head;
-    for (const std::string& n : names) head += (head.empty() ? "" : ",") + n;
-    head += "\n";
-    std::fputs(head.c_str(), log.get());
-  }
+  std::string head;
+  for (const std::string& n : names) head += (head.empty() ? "" : ",") + n;
+  head += "\n";
+  std::fputs(head.c_str(), log.get());
+  series.names = names;
+  series.cols.assign(names.size(), {});
   const auto emit = [&] {
     sim.log_row(row.data());
     for (double v : row)
@@ -117,7 +128,6 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     std::fwrite(line.data(), 1, line.size(), log.get());
     return true;
   };
-
   Progress bar(opt.progress);
   const long total = sim.total_steps();
   while (true) {
@@ -130,44 +140,94 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
       res.error = *err;
       break;
     }
+    events.watch(sim);
     if ((sim.state().tick & 1023) == 0) bar.update(sim.state().tick, total);
   }
   bar.update(sim.state().tick, total);
   bar.finish();
-  res.ok = res.error.empty();
   res.physics_steps = sim.state().tick;
-  log.commit();
+}
 
-  if (res.ok) {
-    const ReferenceModelParams& r = s.single_lift.ch3.reference;
-    res.metrics = single_lift_metrics(series, {r.v_max, r.a_max, r.j_max});
+}  // namespace
+
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out);
+  RunResult res;
+  using nlohmann::json;
+  json j;
+  Series series;
+  EventLog events;
+  AtomicFile log(out / "log.csv");
+  double t_end = 0;
+  std::string integrator;
+  if (s.family == "multibody") {
+    const MultibodySimModel& m = s.multibody;
+    MultibodySim sim(m, s.seed);
+    run_loop(sim, sim.columns(), log, series, events, opt, res);
+    t_end = sim.state().t;
+    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+    j["bodies"] = json::object();
+    for (std::size_t k = 0; k < m.uavs.size(); ++k)
+      j["bodies"]["uav" + std::to_string(k + 1)] = {{"mass_kg", m.uavs[k].params.mass},
+                                                    {"kind", "multirotor"}};
+    const BodySpec& lb = sim.model().mb.bodies[m.load];
+    j["bodies"]["load"] = {{"mass_kg", lb.mass},
+                           {"kind", lb.kind == BodyKind::kRigid ? "rigid_body" : "point_mass"}};
+    j["cables"] = json::object();
+    for (std::size_t i = 0; i < m.mb.cables.size(); ++i) {
+      const CableSpec& c = m.mb.cables[i];
+      j["cables"]["cable" + std::to_string(i + 1)] = {
+          {"from", sim.model().mb.bodies[c.body_a].name},
+          {"to", sim.model().mb.bodies[c.body_b].name},
+          {"length_m", c.length},
+          {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
+    }
+    j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
+    if (m.integrator == IntegratorKind::kRk45)
+      j["rk45"] = {{"accepted", sim.state().rk45_stats.accepted},
+                   {"rejected", sim.state().rk45_stats.rejected},
+                   {"forced", sim.state().rk45_stats.forced}};
+    log.commit();
+    res.ok = res.error.empty();
+    if (res.ok) res.metrics = multibody_metrics(series, m);
+  } else {
+    const SingleLiftModel& m = s.single_lift;
+    SingleLiftSim sim(m, s.seed);
+    run_loop(sim, SingleLiftSim::columns(), log, series, events, opt, res);
+    t_end = sim.state().t;
+    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+    j["bodies"] = {{"uav1", {{"mass_kg", m.plant.m_c}, {"kind", "multirotor"}}},
+                   {"load", {{"mass_kg", m.plant.m_L}, {"kind", "point_mass"}}}};
+    j["cables"] = {
+        {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
+    if (m.integrator == IntegratorKind::kRk45)
+      j["rk45"] = {{"accepted", sim.state().rk45_stats.accepted},
+                   {"rejected", sim.state().rk45_stats.rejected},
+                   {"forced", sim.state().rk45_stats.forced}};
+    log.commit();
+    res.ok = res.error.empty();
+    if (res.ok) {
+      const ReferenceModelParams& r = m.ch3.reference;
+      res.metrics = single_lift_metrics(series, {r.v_max, r.a_max, r.j_max});
+    }
   }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // summary.json.
-  using nlohmann::json;
-  const SingleLiftModel& m = s.single_lift;
-  json j;
   j["scenario"] = s.name;
   j["description"] = s.description;
   j["family"] = s.family;
   j["seed"] = s.seed;
   j["status"] = res.ok ? "ok" : "failed";
   if (!res.ok) j["error"] = res.error;
-  j["duration_s"] = sim.state().t;
+  j["duration_s"] = t_end;
   j["physics_steps"] = res.physics_steps;
   j["wall_time_s"] = res.wall_time_s;
-  j["integrator"] = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
-  if (m.integrator == IntegratorKind::kRk45)
-    j["rk45"] = {{"accepted", sim.state().rk45_stats.accepted},
-                 {"rejected", sim.state().rk45_stats.rejected},
-                 {"forced", sim.state().rk45_stats.forced}};
+  j["integrator"] = integrator;
   j["enums"] = json::object();
-  j["bodies"] = {{"uav1", {{"mass_kg", m.plant.m_c}, {"kind", "multirotor"}}},
-                 {"load", {{"mass_kg", m.plant.m_L}, {"kind", "point_mass"}}}};
-  j["cables"] = {
-      {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
-  j["events"] = json::array();
+  j["events"] = events.list;
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
   write_text(out / "summary.json", j.dump(2) + "\n");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 
 namespace slung::scenario {
@@ -37,7 +38,13 @@ void read_wind(Section s, WindParams& w) {
   s.finish();
 }
 
-void read_rates(Section& root, SingleLiftModel& m, std::uint64_t& seed, long long seed_override) {
+struct SimSettings {
+  SimRates& rates;
+  IntegratorKind& integrator;
+  Rk45Options& rk45;
+};
+
+void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long seed_override) {
   Section sim = root.child("sim");
   SimRates& r = m.rates;
   r.duration = sim.number("duration", 40.0, positive());
@@ -53,6 +60,25 @@ void read_rates(Section& root, SingleLiftModel& m, std::uint64_t& seed, long lon
     sim.fail("duration", fmt::format("must be a whole number of physics steps dt = {} s (got {})",
                                      r.dt, r.duration));
   sim.finish();
+}
+
+void read_multirotor(Section& uav, MultirotorParams& mr, AutopilotParams& ap_out) {
+  mr.mass = uav.required_number("mass", positive());
+  mr.inertia = uav.vec3("inertia", mr.inertia, positive());
+  mr.thrust_min = uav.number("thrust_min", mr.thrust_min, non_negative());
+  mr.thrust_max = uav.number("thrust_max", mr.thrust_max, positive());
+  if (mr.thrust_max <= mr.thrust_min)
+    uav.fail("thrust_max",
+             fmt::format("must be > thrust_min = {} (got {})", mr.thrust_min, mr.thrust_max));
+  read_drag(uav.child("drag"), mr.drag);
+  Section ap = uav.child("autopilot");
+  ap_out.mode = ap.choice("mode", "attitude", {"attitude", "ideal"}) == "ideal"
+                    ? AutopilotMode::kIdealForce
+                    : AutopilotMode::kAttitude;
+  ap_out.bandwidth = ap.number("bandwidth", ap_out.bandwidth, positive());
+  ap_out.damping = ap.number("damping", ap_out.damping, positive());
+  ap_out.tilt_max = ap.number("tilt_max_deg", 35.0, in_range(1.0, 80.0)) * kDeg;
+  ap.finish();
 }
 
 void check_period(Section& s, const std::string& key, double period, double dt) {
@@ -136,43 +162,33 @@ void read_controller(Section c, SingleLiftModel& m) {
   c.finish();
 }
 
-}  // namespace
+void read_sensors_and_log(Section& root, SimRates& r) {
+  Section sens = root.child("sensors");
+  r.sensor_period = sens.number("period", 0.01, positive());
+  check_period(sens, "period", r.sensor_period, r.dt);
+  sens.choice("profile", "perfect", {"perfect"});
+  sens.finish();
+}
 
-Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
-                       long long seed_override) {
-  YAML::Node doc = load_file(file);
-  if (!doc.IsDefined() || doc.IsNull()) doc = YAML::Node(YAML::NodeType::Map);
-  auto src = std::make_shared<Source>();
-  src->file = file;
-  for (const std::string& o : overrides) apply_override(doc, o, *src);
-  Scenario sc;
-  sc.file = file;
-  sc.resolved = YAML::Node(YAML::NodeType::Map);
-  Section root(doc, "", src, sc.resolved);
-  sc.name = root.text("name", std::filesystem::path(file).stem().string());
-  sc.description = root.text("description", "");
-  sc.family = root.choice("model", "single_lift", {"single_lift"});
+void read_log(Section& root, SimRates& r) {
+  Section log = root.child("log");
+  const double rate = log.number("rate_hz", 1.0 / r.control_period, positive());
+  r.log_period = 1.0 / rate;
+  if (!is_multiple(r.log_period, r.dt))
+    log.fail("rate_hz",
+             fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
+                         "(got {} Hz)",
+                         r.dt, rate));
+  log.finish();
+}
+
+void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   SingleLiftModel& m = sc.single_lift;
-  read_rates(root, m, sc.seed, seed_override);
-  if (seed_override >= 0) sc.resolved["sim"]["seed"] = seed_override;
+  read_rates(root, {m.rates, m.integrator, m.rk45}, sc.seed, seed_override);
 
   Section uav = root.child("uav");
-  m.plant.m_c = m.uav.mass = uav.required_number("mass", positive());
-  m.uav.inertia = uav.vec3("inertia", m.uav.inertia, positive());
-  m.uav.thrust_min = uav.number("thrust_min", m.uav.thrust_min, non_negative());
-  m.uav.thrust_max = uav.number("thrust_max", m.uav.thrust_max, positive());
-  if (m.uav.thrust_max <= m.uav.thrust_min)
-    uav.fail("thrust_max", fmt::format("must be > uav.thrust_min = {} (got {})", m.uav.thrust_min,
-                                       m.uav.thrust_max));
-  read_drag(uav.child("drag"), m.uav.drag);
-  Section ap = uav.child("autopilot");
-  m.autopilot.mode = ap.choice("mode", "attitude", {"attitude", "ideal"}) == "ideal"
-                         ? AutopilotMode::kIdealForce
-                         : AutopilotMode::kAttitude;
-  m.autopilot.bandwidth = ap.number("bandwidth", m.autopilot.bandwidth, positive());
-  m.autopilot.damping = ap.number("damping", m.autopilot.damping, positive());
-  m.autopilot.tilt_max = ap.number("tilt_max_deg", 35.0, in_range(1.0, 80.0)) * kDeg;
-  ap.finish();
+  read_multirotor(uav, m.uav, m.autopilot);
+  m.plant.m_c = m.uav.mass;
   Section ui = uav.child("initial");
   m.initial.p = ui.vec3("p", m.initial.p);
   m.initial.v = ui.vec3("v", m.initial.v);
@@ -195,24 +211,152 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   load.finish();
 
   read_wind(root.child("wind"), m.wind);
-
-  Section sens = root.child("sensors");
-  m.rates.sensor_period = sens.number("period", 0.01, positive());
-  check_period(sens, "period", m.rates.sensor_period, m.rates.dt);
-  sens.choice("profile", "perfect", {"perfect"});
-  sens.finish();
-
+  read_sensors_and_log(root, m.rates);
   read_controller(root.child("controller"), m);
+  read_log(root, m.rates);
+}
 
-  Section log = root.child("log");
-  const double rate = log.number("rate_hz", 1.0 / m.rates.control_period, positive());
-  m.rates.log_period = 1.0 / rate;
-  if (!is_multiple(m.rates.log_period, m.rates.dt))
-    log.fail("rate_hz",
-             fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
-                         "(got {} Hz)",
-                         m.rates.dt, rate));
-  log.finish();
+// Initial pose of one body: position, velocity, zyx attitude in degrees, body rate.
+MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
+  MbInitialBody in;
+  in.p = s.vec3("p", p_def);
+  in.v = s.vec3("v", Eigen::Vector3d::Zero());
+  const Eigen::Vector3d att = s.vec3("att_deg", Eigen::Vector3d::Zero()) * kDeg;
+  in.q = quat_from_euler(att.x(), att.y(), att.z());
+  in.omega = s.vec3("omega", Eigen::Vector3d::Zero());
+  s.finish();
+  return in;
+}
+
+void read_multibody(Section& root, Scenario& sc, long long seed_override) {
+  MultibodySimModel& w = sc.multibody;
+  read_rates(root, {w.rates, w.integrator, w.rk45}, sc.seed, seed_override);
+  Section st = root.child("stabilization");
+  w.mb.stabilization.enabled = st.boolean("enabled", true);
+  w.mb.stabilization.alpha = st.number("alpha", w.mb.stabilization.alpha, non_negative());
+  w.mb.stabilization.beta = st.number("beta", w.mb.stabilization.beta, non_negative());
+  st.finish();
+
+  // Multirotors uav1..uavN, then the load.
+  std::vector<Section> uavs = root.list("uavs");
+  if (uavs.empty()) root.fail("uavs", "must list at least one multirotor");
+  if (uavs.size() > 64)
+    root.fail("uavs", fmt::format("at most 64 multirotors (got {})", uavs.size()));
+  std::map<std::string, int> body_of;
+  for (std::size_t k = 0; k < uavs.size(); ++k) {
+    Section& u = uavs[k];
+    MbUav uav;
+    uav.body = static_cast<int>(k);
+    read_multirotor(u, uav.params, uav.autopilot);
+    uav.angular_damping = u.number("angular_damping", 0.0, non_negative());
+    uav.force = u.vec3("force", Eigen::Vector3d(0, 0, -uav.params.mass * 9.81));
+    w.initial.push_back(
+        read_initial(u.child("initial"), Eigen::Vector3d(2.0 * static_cast<double>(k), 0, -10)));
+    u.finish();
+    const std::string name = "uav" + std::to_string(k + 1);
+    w.mb.bodies.push_back({name, BodyKind::kRigid, uav.params.mass, uav.params.inertia});
+    body_of[name] = static_cast<int>(k);
+    w.uavs.push_back(uav);
+  }
+  Section load = root.child("load");
+  const std::string kind = load.choice("kind", "point", {"point", "rigid"});
+  BodySpec lb{"load", kind == "rigid" ? BodyKind::kRigid : BodyKind::kPoint,
+              load.required_number("mass", positive()), Eigen::Vector3d(0.02, 0.02, 0.02)};
+  lb.inertia = load.vec3("inertia", lb.inertia, positive());
+  read_drag(load.child("drag"), w.load_drag);
+  w.initial.push_back(read_initial(load.child("initial"), Eigen::Vector3d(0, 0, -8)));
+  load.finish();
+  w.load = static_cast<int>(w.mb.bodies.size());
+  body_of["load"] = w.load;
+  w.mb.bodies.push_back(lb);
+  w.mb.finalize();
+
+  // Cables, each checked against the initial geometry.
+  MbVector x0(w.mb.nx);
+  for (std::size_t b = 0; b < w.mb.bodies.size(); ++b)
+    mb_set_body(w.mb, x0, static_cast<int>(b), w.initial[b].p, w.initial[b].v, w.initial[b].q,
+                w.initial[b].omega);
+  std::vector<Section> cables = root.list("cables");
+  for (std::size_t i = 0; i < cables.size(); ++i) {
+    Section& c = cables[i];
+    CableSpec cs;
+    const auto body = [&](const std::string& key) {
+      const std::string n = c.text(key, "");
+      const auto it = body_of.find(n);
+      if (it == body_of.end())
+        c.fail(key, fmt::format("unknown body '{}' (bodies: uav1..uav{}, load)", n, uavs.size()));
+      return it->second;
+    };
+    cs.body_a = body("from");
+    cs.body_b = body("to");
+    if (cs.body_a == cs.body_b) c.fail("to", "a cable must join two different bodies");
+    cs.r_a = c.vec3("from_point", Eigen::Vector3d::Zero());
+    cs.r_b = c.vec3("to_point", Eigen::Vector3d::Zero());
+    cs.length = c.required_number("length", positive());
+    const std::string ck = c.choice("kind", "rigid", {"rigid", "elastic"});
+    cs.kind = ck == "rigid" ? CableKind::kRigid : CableKind::kElastic;
+    cs.stiffness =
+        c.number("stiffness", cs.kind == CableKind::kElastic ? 2000.0 : 0.0, non_negative());
+    cs.damping = c.number("damping", cs.kind == CableKind::kElastic ? 20.0 : 0.0, non_negative());
+    cs.restitution = c.number("restitution", 0.0, in_range(0.0, 1.0));
+    const bool slack = c.boolean("slack", false);
+    if (cs.kind == CableKind::kElastic && cs.stiffness <= 0)
+      c.fail("stiffness", "must be > 0 for an elastic cable (got 0)");
+    // Initial distance between the attachment points.
+    const auto end = [&](int b, const Eigen::Vector3d& r) {
+      const bool rigid = w.mb.bodies[b].kind == BodyKind::kRigid;
+      return Eigen::Vector3d(
+          mb_position(w.mb, x0, b) +
+          (rigid ? Eigen::Vector3d(mb_attitude(w.mb, x0, b) * r) : Eigen::Vector3d::Zero()));
+    };
+    const double dist = (end(cs.body_a, cs.r_a) - end(cs.body_b, cs.r_b)).norm();
+    const double tol = 1e-6 * cs.length;
+    if (cs.kind == CableKind::kRigid && dist > cs.length + tol)
+      c.fail("length", fmt::format("the initial distance between the attachment points, {:.6g} m, "
+                                   "exceeds the cable length {} m (a rigid cable cannot stretch)",
+                                   dist, cs.length));
+    if (cs.kind == CableKind::kRigid && !slack && dist < cs.length - tol)
+      c.fail("length",
+             fmt::format("the initial distance between the attachment points, {:.6g} m, is "
+                         "shorter than the cable length {} m: set slack: true, or fix "
+                         "the initial positions",
+                         dist, cs.length));
+    c.finish();
+    w.mb.cables.push_back(cs);
+    w.initially_slack.push_back(slack);
+  }
+  read_wind(root.child("wind"), w.wind);
+  read_sensors_and_log(root, w.rates);
+  Section ctl = root.child("controller");
+  const std::string type = ctl.choice("type", "none", {"none", "cancel_constraint"});
+  w.controller = type == "none" ? MbControllerKind::kNone : MbControllerKind::kCancelConstraint;
+  w.rates.control_period = ctl.number("period", 0.01, positive());
+  check_period(ctl, "period", w.rates.control_period, w.rates.dt);
+  ctl.finish();
+  read_log(root, w.rates);
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                       long long seed_override) {
+  YAML::Node doc = load_file(file);
+  if (!doc.IsDefined() || doc.IsNull()) doc = YAML::Node(YAML::NodeType::Map);
+  auto src = std::make_shared<Source>();
+  src->file = file;
+  for (const std::string& o : overrides) apply_override(doc, o, *src);
+  Scenario sc;
+  sc.file = file;
+  sc.resolved = YAML::Node(YAML::NodeType::Map);
+  Section root(doc, "", src, sc.resolved);
+  sc.name = root.text("name", std::filesystem::path(file).stem().string());
+  sc.description = root.text("description", "");
+  sc.family = root.choice("model", "single_lift", {"single_lift", "multibody"});
+  if (sc.family == "multibody")
+    read_multibody(root, sc, seed_override);
+  else
+    read_single_lift(root, sc, seed_override);
+  if (seed_override >= 0) sc.resolved["sim"]["seed"] = seed_override;
   root.finish();
   return sc;
 }

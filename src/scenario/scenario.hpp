@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scenario/reader.hpp"
+#include "slung/sim/multibody_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
 namespace slung::scenario {
@@ -16,9 +17,10 @@ struct Scenario {
   std::string file;
   std::string name;
   std::string description;
-  std::string family;  // "single_lift"
+  std::string family;  // "single_lift" or "multibody"
   std::uint64_t seed = 1;
   SingleLiftModel single_lift;
+  MultibodySimModel multibody;
   YAML::Node resolved;  // every value used, defaults filled in
 };
 

@@ -10,10 +10,19 @@ namespace slung {
 
 enum class IntegratorKind { kRk4, kRk45 };
 
-// Classical fourth-order Runge-Kutta, one step of size h.
+// Stage buffers, sized once (dynamic-size X) so that a step does not allocate.
+template <class X>
+struct RkBuffers {
+  X k1, k2, k3, k4, k5, k6, k7, y, err;
+  void resize(Eigen::Index n) {
+    for (X* v : {&k1, &k2, &k3, &k4, &k5, &k6, &k7, &y, &err}) v->setZero(n);
+  }
+};
+
+// Classical fourth-order Runge-Kutta, one step of size h, with caller-owned buffers.
 template <class X, class F>
-void rk4_step(F&& f, double t, X& x, double h) {
-  X k1, k2, k3, k4, tmp;
+void rk4_step(F&& f, double t, X& x, double h, RkBuffers<X>& buf) {
+  X &k1 = buf.k1, &k2 = buf.k2, &k3 = buf.k3, &k4 = buf.k4, &tmp = buf.y;
   f(t, x, k1);
   tmp = x + 0.5 * h * k1;
   f(t + 0.5 * h, tmp, k2);
@@ -22,6 +31,13 @@ void rk4_step(F&& f, double t, X& x, double h) {
   tmp = x + h * k3;
   f(t + h, tmp, k4);
   x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+// Classical fourth-order Runge-Kutta for fixed-size X.
+template <class X, class F>
+void rk4_step(F&& f, double t, X& x, double h) {
+  RkBuffers<X> buf;
+  rk4_step(f, t, x, h, buf);
 }
 
 // Error control of the adaptive Dormand-Prince integrator.
@@ -41,7 +57,7 @@ struct Rk45Stats {
 // h is the suggested first step, updated in place for the next call. Fixed-size X: no allocation.
 template <class X, class F>
 void rk45_advance(F&& f, double t, X& x, double span, double& h, const Rk45Options& opt,
-                  Rk45Stats& stats) {
+                  Rk45Stats& stats, RkBuffers<X>& buf) {
   // Dormand-Prince tableau.
   constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
   constexpr double a21 = 1.0 / 5;
@@ -57,7 +73,8 @@ void rk45_advance(F&& f, double t, X& x, double span, double& h, const Rk45Optio
   constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                    e6 = 22.0 / 525, e7 = -1.0 / 40;
   const double t_end = t + span;
-  X k1, k2, k3, k4, k5, k6, k7, y, err;
+  X &k1 = buf.k1, &k2 = buf.k2, &k3 = buf.k3, &k4 = buf.k4, &k5 = buf.k5, &k6 = buf.k6,
+    &k7 = buf.k7, &y = buf.y, &err = buf.err;
   h = std::clamp(h, opt.h_min, span);
   f(t, x, k1);
   while (t < t_end) {
@@ -96,6 +113,14 @@ void rk45_advance(F&& f, double t, X& x, double span, double& h, const Rk45Optio
     const double h_new = h * std::clamp(fac, 0.2, 5.0);
     h = std::max(last && enorm <= 1.0 ? std::max(h_new, h_keep) : h_new, opt.h_min);
   }
+}
+
+// Adaptive Dormand-Prince for fixed-size X.
+template <class X, class F>
+void rk45_advance(F&& f, double t, X& x, double span, double& h, const Rk45Options& opt,
+                  Rk45Stats& stats) {
+  RkBuffers<X> buf;
+  rk45_advance(f, t, x, span, h, opt, stats, buf);
 }
 
 }  // namespace slung

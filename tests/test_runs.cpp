@@ -96,3 +96,14 @@ TEST(Ch3Runs, Deterministic) {
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, slurp(base / "ch3_step_damped_det_b/log.csv"));
 }
+
+// Section 4.4.3: with forces cancelling the constraint forces, each multirotor's attitude
+// settles so that its cable passes through its centre of gravity (Figure 4.4).
+TEST(Ch4Runs, ThreeOffsetAlignsWithWire) {
+  const auto m = run("ch4_three_offset").metrics;
+  print("ch4_three_offset wire_alignment_error_max_deg", m.at("wire_alignment_error_max_deg"));
+  print("ch4_three_offset cable_length_error_max_m", m.at("cable_length_error_max_m"));
+  EXPECT_LT(m.at("wire_alignment_error_max_deg"), 0.5);
+  EXPECT_LT(m.at("cable_length_error_max_m"), 1e-9);
+  EXPECT_GT(m.at("tension_max_n"), 0.5 * 9.81 / 3);
+}

@@ -1,0 +1,97 @@
+// Multibody world: multirotors (6-dof rigid bodies with their autopilots) and one load (point
+// mass or rigid body) joined by rigid or elastic cables, on the Udwadia-Kalaba engine; wind and
+// drag; perfect sensors (cable force at each multirotor's load cell); simple controllers.
+// step() does not allocate.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slung/dynamics/multibody.hpp"
+#include "slung/dynamics/wind.hpp"
+#include "slung/sim/integrators.hpp"
+#include "slung/sim/scheduler.hpp"
+
+namespace slung {
+
+struct MbUav {
+  int body = 0;
+  MultirotorParams params;  // mass and inertia mirror the body; drag, thrust limits
+  AutopilotParams autopilot;
+  double angular_damping = 0.0;  // rotor/aero damping torque -c omega (N m s/rad), {b}
+  Vec3 force = Vec3::Zero();     // constant command for controller kNone (N, {n})
+};
+
+enum class MbControllerKind {
+  kNone,              // each multirotor holds its constant commanded force
+  kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
+};
+
+struct MbInitialBody {
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), omega = Vec3::Zero();
+  Quat q = Quat::Identity();
+};
+
+struct MultibodySimModel {
+  MultibodyModel mb;
+  std::vector<MbUav> uavs;  // uav k+1 is uavs[k]
+  int load = -1;            // body index of the load
+  DragParams load_drag;
+  WindParams wind;
+  SimRates rates;
+  IntegratorKind integrator = IntegratorKind::kRk4;
+  Rk45Options rk45;
+  MbControllerKind controller = MbControllerKind::kNone;
+  std::vector<MbInitialBody> initial;  // per body; velocities projected onto taut cables
+  std::vector<bool> initially_slack;   // per cable
+};
+
+struct MultibodySimState {
+  double t = 0.0;
+  long tick = 0;
+  MbVector x;
+  ActiveSet active;
+  WindState wind;
+  std::vector<AutopilotSetpoint> setpoint;
+  std::vector<Vec3> F_cmd;
+  std::vector<Vec3> cable_force_meas;  // load-cell reading at each multirotor (N, {n})
+  double rk45_h = 1e-3;
+  Rk45Stats rk45_stats;
+  long snaps = 0;  // cables that snapped taut
+};
+
+class MultibodySim {
+ public:
+  MultibodySim(const MultibodySimModel& model, std::uint64_t seed);
+
+  std::optional<std::string> step();
+  bool done() const { return state_.tick >= div_.total_steps; }
+  bool log_due() const { return state_.tick % div_.log_every == 0; }
+  long total_steps() const { return div_.total_steps; }
+  const MultibodySimModel& model() const { return model_; }
+  const MultibodySimState& state() const { return state_; }
+  MultibodySimState& mutable_state() { return state_; }
+  const MbWorkspace& workspace() const { return ws_; }
+
+  std::vector<std::string> columns() const;
+  // Fills one log row at the current state (evaluates the dynamics once; no allocation).
+  void log_row(double* row);
+
+  // Applied loads (thrust, drag, autopilot torque) at state x and time t.
+  void loads(double t, const MbVector& x, MbLoads& out) const;
+  void derivative(double t, const MbVector& x, MbVector& dx);
+
+ private:
+  void sense_and_control();
+  MultibodySimModel model_;
+  SchedulerDividers div_;
+  MultibodySimState state_;
+  MbWorkspace ws_;
+  MbLoads loads_;
+  MbVector dx_;
+  RkBuffers<MbVector> buf_;
+};
+
+}  // namespace slung

@@ -1,0 +1,208 @@
+#include "slung/sim/multibody_sim.hpp"
+
+#include <cmath>
+
+namespace slung {
+
+MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
+    : model_(model), div_(make_dividers(model.rates)) {
+  model_.mb.finalize();
+  const MultibodyModel& m = model_.mb;
+  ws_.init(m);
+  state_.x.setZero(m.nx);
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    const MbInitialBody& in = b < model_.initial.size() ? model_.initial[b] : MbInitialBody{};
+    mb_set_body(m, state_.x, static_cast<int>(b), in.p, in.v, in.q, in.omega);
+  }
+  state_.active = mb_initial_active(m, model_.initially_slack);
+  // Initial velocities are made consistent with the taut cables.
+  mb_project_velocities(m, ws_, state_.x, state_.active);
+  wind_init(model_.wind, state_.wind, seed);
+  const std::size_t nu = model_.uavs.size();
+  state_.setpoint.assign(nu, AutopilotSetpoint{});
+  state_.F_cmd.assign(nu, Vec3::Zero());
+  state_.cable_force_meas.assign(nu, Vec3::Zero());
+  // Until the first control update each multirotor holds its weight (or its set force).
+  for (std::size_t k = 0; k < nu; ++k)
+    state_.F_cmd[k] = model_.controller == MbControllerKind::kNone
+                          ? model_.uavs[k].force
+                          : Vec3(0, 0, -model_.uavs[k].params.mass * m.g);
+  for (std::size_t k = 0; k < nu; ++k) state_.setpoint[k].q_d = model_.initial[model_.uavs[k].body].q;
+  loads_.force.assign(m.bodies.size(), Vec3::Zero());
+  loads_.torque.assign(m.bodies.size(), Vec3::Zero());
+  dx_.setZero(m.nx);
+  buf_.resize(m.nx);
+  state_.rk45_h = model_.rates.dt;
+  // Evaluate once so that cable tensions are known for the first sensor sample.
+  loads(0.0, state_.x, loads_);
+  mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
+}
+
+void MultibodySim::loads(double t, const MbVector& x, MbLoads& out) const {
+  const MultibodyModel& m = model_.mb;
+  const Vec3 W = wind_velocity(model_.wind, state_.wind, t);
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    out.force[b].setZero();
+    out.torque[b].setZero();
+  }
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+    const MbUav& u = model_.uavs[k];
+    const Quat q = mb_attitude(m, x, u.body);
+    const Vec3 w = mb_body_rate(m, x, u.body);
+    const Vec3 v = mb_velocity(m, x, u.body);
+    Vec3 thrust;
+    if (u.autopilot.mode == AutopilotMode::kIdealForce) {
+      // (3.23): the force is applied exactly; the attitude is free (cable torques, damping).
+      thrust = state_.F_cmd[k];
+    } else {
+      thrust = rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q));
+      out.torque[u.body] += autopilot_torque(u.autopilot, u.params, q, w, state_.setpoint[k].q_d);
+    }
+    out.force[u.body] += thrust + drag_force(u.params.drag, W - v);
+    out.torque[u.body] -= u.angular_damping * w;
+  }
+  if (model_.load >= 0)
+    out.force[model_.load] += drag_force(model_.load_drag, W - mb_velocity(m, x, model_.load));
+}
+
+void MultibodySim::derivative(double t, const MbVector& x, MbVector& dx) {
+  loads(t, x, loads_);
+  mb_derivative(model_.mb, ws_, x, loads_, dx, state_.active, false);
+}
+
+void MultibodySim::sense_and_control() {
+  const long k = state_.tick;
+  const MultibodyModel& m = model_.mb;
+  if (k % div_.sensor_every == 0) {
+    // Load cells: the sum of the cable forces acting on each multirotor.
+    for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
+      Vec3 f = Vec3::Zero();
+      for (std::size_t i = 0; i < m.cables.size(); ++i) {
+        const CableSpec& c = m.cables[i];
+        const CableInfo& ci = ws_.cable[i];
+        if (ci.length <= 0) continue;
+        const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;  // from end a toward end b
+        if (c.body_a == model_.uavs[u].body) f += ci.tension * dir;
+        if (c.body_b == model_.uavs[u].body) f -= ci.tension * dir;
+      }
+      state_.cable_force_meas[u] = f;
+    }
+  }
+  if (k % div_.control_every == 0) {
+    for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
+      const MbUav& uav = model_.uavs[u];
+      Vec3 F = uav.force;
+      if (model_.controller == MbControllerKind::kCancelConstraint)
+        F = -state_.cable_force_meas[u] - uav.params.mass * Vec3(0, 0, m.g);
+      state_.F_cmd[u] = F;
+      const Vec3 e = euler_zyx(mb_attitude(m, state_.x, uav.body).toRotationMatrix());
+      if (uav.autopilot.mode == AutopilotMode::kAttitude)
+        state_.setpoint[u] = autopilot_setpoint(uav.autopilot, uav.params, F, e.z());
+    }
+  }
+}
+
+std::optional<std::string> MultibodySim::step() {
+  sense_and_control();
+  const MultibodyModel& m = model_.mb;
+  const double dt = model_.rates.dt;
+  // The active set (which rigid cables pull) is chosen at the start of the step and held.
+  loads(state_.t, state_.x, loads_);
+  mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
+  const auto f = [this](double t, const MbVector& x, MbVector& dx) { derivative(t, x, dx); };
+  if (model_.integrator == IntegratorKind::kRk4)
+    rk4_step(f, state_.t, state_.x, dt, buf_);
+  else
+    rk45_advance(f, state_.t, state_.x, dt, state_.rk45_h, model_.rk45, state_.rk45_stats, buf_);
+  for (std::size_t b = 0; b < m.bodies.size(); ++b)
+    if (m.bodies[b].kind == BodyKind::kRigid) state_.x.segment<4>(m.x_off[b] + 6).normalize();
+  // Slack cables that reached their length snap taut (impulse + projection).
+  state_.snaps += mb_resolve_taut(m, ws_, state_.x, state_.active);
+  wind_advance(model_.wind, state_.wind, dt);
+  ++state_.tick;
+  state_.t = static_cast<double>(state_.tick) * dt;
+  if (!state_.x.allFinite())
+    return "state became non-finite at t = " + std::to_string(state_.t) + " s";
+  return std::nullopt;
+}
+
+std::vector<std::string> MultibodySim::columns() const {
+  std::vector<std::string> c{"t"};
+  const auto vec = [&c](const std::string& n) {
+    for (const char* k : {"x", "y", "z"}) c.push_back(n + "." + k);
+  };
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+    const std::string u = "uav" + std::to_string(k + 1);
+    for (const char* s : {".p", ".v", ".a"}) vec(u + s);
+    for (const char* s : {".att.roll", ".att.pitch", ".att.yaw"}) c.push_back(u + s);
+    for (const char* s : {".omega", ".thrust", ".cmd.F", ".f_ext", ".ctrl.cable_force"}) vec(u + s);
+  }
+  if (model_.load >= 0) {
+    for (const char* s : {"load.p", "load.v", "load.a", "load.f_ext"}) vec(s);
+    if (model_.mb.bodies[model_.load].kind == BodyKind::kRigid)
+      for (const char* s : {"load.att.roll", "load.att.pitch", "load.att.yaw"}) c.push_back(s);
+  }
+  for (std::size_t i = 0; i < model_.mb.cables.size(); ++i) {
+    const std::string n = "cable" + std::to_string(i + 1);
+    c.push_back(n + ".tension");
+    c.push_back(n + ".length");
+    c.push_back(n + ".taut");
+    vec(n + ".a");
+    vec(n + ".b");
+  }
+  vec("wind.v");
+  c.push_back("energy");
+  return c;
+}
+
+void MultibodySim::log_row(double* row) {
+  const MultibodyModel& m = model_.mb;
+  // One evaluation at the current state gives accelerations and tensions.
+  loads(state_.t, state_.x, loads_);
+  mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, false);
+  const Vec3 W = wind_velocity(model_.wind, state_.wind, state_.t);
+  int i = 0;
+  const auto put = [&](const Vec3& v) {
+    row[i++] = v.x();
+    row[i++] = v.y();
+    row[i++] = v.z();
+  };
+  row[i++] = state_.t;
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+    const MbUav& u = model_.uavs[k];
+    const Vec3 v = mb_velocity(m, state_.x, u.body);
+    put(mb_position(m, state_.x, u.body));
+    put(v);
+    put(ws_.acc.segment<3>(m.v_off[u.body]));
+    put(euler_zyx(mb_attitude(m, state_.x, u.body).toRotationMatrix()));
+    put(mb_body_rate(m, state_.x, u.body));
+    const Quat q = mb_attitude(m, state_.x, u.body);
+    put(u.autopilot.mode == AutopilotMode::kIdealForce
+            ? state_.F_cmd[k]
+            : rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q)));
+    put(state_.F_cmd[k]);
+    put(drag_force(u.params.drag, W - v));
+    put(state_.cable_force_meas[k]);
+  }
+  if (model_.load >= 0) {
+    const Vec3 v = mb_velocity(m, state_.x, model_.load);
+    put(mb_position(m, state_.x, model_.load));
+    put(v);
+    put(ws_.acc.segment<3>(m.v_off[model_.load]));
+    put(drag_force(model_.load_drag, W - v));
+    if (m.bodies[model_.load].kind == BodyKind::kRigid)
+      put(euler_zyx(mb_attitude(m, state_.x, model_.load).toRotationMatrix()));
+  }
+  for (std::size_t c = 0; c < m.cables.size(); ++c) {
+    const CableInfo& ci = ws_.cable[c];
+    row[i++] = ci.tension;
+    row[i++] = ci.length;
+    row[i++] = ci.active ? 1.0 : 0.0;
+    put(ci.end_a);
+    put(ci.end_b);
+  }
+  put(W);
+  row[i++] = mb_energy(m, state_.x);
+}
+
+}  // namespace slung
