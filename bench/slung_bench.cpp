@@ -1,8 +1,15 @@
 // Speed of the physics step. Items processed = physics steps. Never run by the test suite.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
+
+#ifdef SLUNG_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
 
 #include "slung/sim/multibody_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
@@ -34,43 +41,71 @@ slung::SingleLiftModel ch3_model(bool closed_loop) {
 }
 
 // N multirotors on a circle around one load (point mass or rigid body with attachment
-// offsets), rigid cables, each multirotor cancelling its measured cable force; RK4 at 1 kHz.
+// offsets), rigid cables. Each multirotor applies the constant force that holds the static
+// equilibrium (its weight, its share of the load, and the cable's horizontal pull), and the
+// load starts swinging at 0.5 m/s; RK4 at 1 kHz. The MuJoCo model below is the same system.
+struct Ring {
+  int n;
+  double radius, len, r_load, h, m_uav = 2.5, m_load;
+};
+
+Ring ring_geometry(int n, bool rigid_load) {
+  Ring g{n, 1.0 + 0.25 * n, 0, rigid_load ? 0.2 : 0.0, 0, 2.5, 0.5 * n};
+  g.len = 1.25 * g.radius;
+  g.h = std::sqrt(g.len * g.len - (g.radius - g.r_load) * (g.radius - g.r_load));
+  return g;
+}
+
 slung::MultibodySimModel ring_model(int n, bool rigid_load) {
   using Eigen::Vector3d;
+  const Ring g = ring_geometry(n, rigid_load);
   slung::MultibodySimModel w;
-  const double radius = 1.0 + 0.25 * n, len = 1.25 * radius;
+  const double pull = g.m_load * 9.81 * (g.radius - g.r_load) / (n * g.h);
   for (int k = 0; k < n; ++k) {
     const double a = 2 * std::numbers::pi * k / n;
     slung::MbUav u;
     u.body = k;
+    u.params.mass = g.m_uav;
+    u.params.drag = {};
     u.autopilot.mode = slung::AutopilotMode::kIdealForce;
-    u.angular_damping = 0.1;
+    u.force = Vector3d(pull * std::cos(a), pull * std::sin(a), -(g.m_uav + g.m_load / n) * 9.81);
     w.uavs.push_back(u);
     w.mb.bodies.push_back({"uav", slung::BodyKind::kRigid, u.params.mass, u.params.inertia});
     slung::MbInitialBody in;
-    in.p = Vector3d(radius * std::cos(a), radius * std::sin(a), -10);
+    in.p = Vector3d(g.radius * std::cos(a), g.radius * std::sin(a), -10);
     w.initial.push_back(in);
   }
   w.load = n;
+  w.load_drag = {};
   w.mb.bodies.push_back({"load", rigid_load ? slung::BodyKind::kRigid : slung::BodyKind::kPoint,
-                         0.5 * n, Vector3d(0.05, 0.05, 0.08)});
-  const double r_load = rigid_load ? 0.2 : 0.0;
-  const double h = std::sqrt(len * len - (radius - r_load) * (radius - r_load));
+                         g.m_load, Vector3d(0.05, 0.05, 0.08)});
   slung::MbInitialBody load;
-  load.p = Vector3d(0, 0, -10 + h);
+  load.p = Vector3d(0, 0, -10 + g.h);
+  load.v = Vector3d(0.5, 0, 0);
   w.initial.push_back(load);
   for (int k = 0; k < n; ++k) {
     const double a = 2 * std::numbers::pi * k / n;
     slung::CableSpec c;
     c.body_a = k;
     c.body_b = n;
-    c.r_b = Vector3d(r_load * std::cos(a), r_load * std::sin(a), 0);
-    c.length = len;
+    c.r_b = Vector3d(g.r_load * std::cos(a), g.r_load * std::sin(a), 0);
+    c.length = g.len;
     w.mb.cables.push_back(c);
   }
-  w.controller = slung::MbControllerKind::kCancelConstraint;
+  w.controller = slung::MbControllerKind::kNone;
   w.rates.duration = 1e9;
   return w;
+}
+
+// Largest stretch of a rigid cable beyond its length (m) at the current state.
+double overstretch(const slung::MultibodySim& sim) {
+  double e = 0;
+  for (std::size_t i = 0; i < sim.model().mb.cables.size(); ++i)
+    e = std::max(e, sim.workspace().cable[i].length - sim.model().mb.cables[i].length);
+  return e;
+}
+double overstretch(const slung::SingleLiftSim&) {
+  return 0.0;
 }
 
 template <class Sim>
@@ -78,14 +113,17 @@ void run_steps(benchmark::State& st, Sim& sim) {
   for (int i = 0; i < 200; ++i) (void)sim.step();  // warm up
   const auto saved = sim.state();
   long steps = 0;
+  double stretch = 0;
   for (auto _ : st) {
     for (int i = 0; i < 500; ++i) benchmark::DoNotOptimize(sim.step());
     steps += 500;
+    stretch = std::max(stretch, overstretch(sim));
     st.PauseTiming();
     sim.mutable_state() = saved;
     st.ResumeTiming();
   }
   st.SetItemsProcessed(steps);
+  st.counters["overstretch_m"] = stretch;
 }
 
 // Kane plant + attitude autopilot + wind drag, constant force command, RK4 at 1 kHz.
@@ -112,6 +150,87 @@ BENCHMARK(single_lift_open);
 BENCHMARK(single_lift_closed);
 BENCHMARK(multibody_point)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64);
 BENCHMARK(multibody_rigid)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64);
+
+#ifdef SLUNG_HAVE_MUJOCO
+// The same ring in MuJoCo 2.2 (z up): free bodies for the multirotors and the load, spatial
+// tendons with a length limit [0, d] as cables, the same constant applied forces, dt = 1 ms, RK4.
+std::string ring_mjcf(const Ring& g) {
+  std::string bodies, tendons;
+  for (int k = 0; k < g.n; ++k) {
+    const double a = 2 * std::numbers::pi * k / g.n;
+    bodies += "<body name='uav" + std::to_string(k) + "' pos='" +
+              std::to_string(g.radius * std::cos(a)) + " " +
+              std::to_string(g.radius * std::sin(a)) +
+              " 10'><freejoint/><inertial pos='0 0 0' mass='" + std::to_string(g.m_uav) +
+              "' diaginertia='0.035 0.035 0.06'/><site name='s" + std::to_string(k) + "'/></body>";
+    tendons += "<spatial limited='true' range='0 " + std::to_string(g.len) + "'><site site='s" +
+               std::to_string(k) + "'/><site site='l" + std::to_string(k) + "'/></spatial>";
+  }
+  std::string load_sites;
+  for (int k = 0; k < g.n; ++k) {
+    const double a = 2 * std::numbers::pi * k / g.n;
+    load_sites += "<site name='l" + std::to_string(k) + "' pos='" +
+                  std::to_string(g.r_load * std::cos(a)) + " " +
+                  std::to_string(g.r_load * std::sin(a)) + " 0'/>";
+  }
+  bodies += "<body name='load' pos='0 0 " + std::to_string(10 - g.h) +
+            "'><freejoint/><inertial pos='0 0 0' mass='" + std::to_string(g.m_load) +
+            "' diaginertia='0.05 0.05 0.08'/>" + load_sites + "</body>";
+  return "<mujoco><option timestep='0.001' integrator='RK4' gravity='0 0 -9.81'/><worldbody>" +
+         bodies + "</worldbody><tendon>" + tendons + "</tendon></mujoco>";
+}
+
+void mujoco_ring(benchmark::State& st, bool rigid_load) {
+  const Ring g = ring_geometry(static_cast<int>(st.range(0)), rigid_load);
+  const std::string path = "/tmp/slung_bench_ring_" + std::to_string(g.n) + ".xml";
+  if (FILE* f = std::fopen(path.c_str(), "w")) {
+    const std::string xml = ring_mjcf(g);
+    std::fwrite(xml.data(), 1, xml.size(), f);
+    std::fclose(f);
+  }
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+  if (!m) {
+    st.SkipWithError(err);
+    return;
+  }
+  mjData* d = mj_makeData(m);
+  const double pull = g.m_load * 9.81 * (g.radius - g.r_load) / (g.n * g.h);
+  for (int k = 0; k < g.n; ++k) {
+    const double a = 2 * std::numbers::pi * k / g.n;
+    mjtNum* f = d->xfrc_applied + 6 * (k + 1);
+    f[0] = pull * std::cos(a);
+    f[1] = pull * std::sin(a);
+    f[2] = (g.m_uav + g.m_load / g.n) * 9.81;
+  }
+  d->qvel[6 * g.n] = 0.5;  // the load's free joint: 0.5 m/s along x
+  for (int i = 0; i < 200; ++i) mj_step(m, d);
+  mjData* saved = mj_copyData(nullptr, m, d);
+  long steps = 0;
+  double stretch = 0;
+  for (auto _ : st) {
+    for (int i = 0; i < 500; ++i) mj_step(m, d);
+    steps += 500;
+    for (int k = 0; k < g.n; ++k) stretch = std::max(stretch, d->ten_length[k] - g.len);
+    st.PauseTiming();
+    mj_copyData(d, m, saved);
+    st.ResumeTiming();
+  }
+  st.SetItemsProcessed(steps);
+  st.counters["overstretch_m"] = stretch;
+  mj_deleteData(saved);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+void mujoco_point(benchmark::State& st) {
+  mujoco_ring(st, false);
+}
+void mujoco_rigid(benchmark::State& st) {
+  mujoco_ring(st, true);
+}
+BENCHMARK(mujoco_point)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64);
+BENCHMARK(mujoco_rigid)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64);
+#endif
 
 }  // namespace
 

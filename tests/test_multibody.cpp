@@ -160,7 +160,8 @@ TEST(Multibody, AgreesWithKaneModel) {
     worst = std::max({worst, (mb_position(m, mb.state().x, 0) - ko.p).norm(),
                       (mb_position(m, mb.state().x, 1) - ko.p_L).norm()});
   }
-  std::printf("[measured] Kane vs Udwadia-Kalaba, 10 s at 1 ms: max position difference %.3e m\n", worst);
+  std::printf("[measured] Kane vs Udwadia-Kalaba, 10 s at 1 ms: max position difference %.3e m\n",
+              worst);
   EXPECT_LT(worst, 1e-6);
 }
 
@@ -203,7 +204,8 @@ TEST(Multibody, AgreesWithLagrangeMultiplierSolve) {
     for (int b = 0; b < nb; ++b)
       if (m.bodies[b].kind == BodyKind::kRigid) {
         const Vector3d w = mb_body_rate(m, s.x, b);
-        Q.segment<3>(m.v_off[b] + 3) = s.loads.torque[b] - w.cross(m.bodies[b].inertia.cwiseProduct(w));
+        Q.segment<3>(m.v_off[b] + 3) =
+            s.loads.torque[b] - w.cross(m.bodies[b].inertia.cwiseProduct(w));
       }
     // KKT: [M -A^T; A 0] [q''; lambda] = [Q; b].
     const Eigen::Index n = m.nv, p = A.rows();
@@ -234,12 +236,13 @@ TEST(Multibody, AgreesWithLagrangeMultiplierSolve) {
 
 namespace {
 
-// Three multirotors (force-controlled, swinging forces) and a rigid load with offset
-// attachments: a manoeuvring system for drift and energy tests.
-MultibodySimModel three_lift(double duration, bool stabilized) {
+// Three multirotors (force-controlled) and a rigid load with offset attachments, swinging;
+// with `manoeuvre` the forces also vary (a sine of about 1 N at 0.3-0.5 Hz, different per vehicle).
+MultibodySimModel three_lift(double duration, bool stabilized, bool manoeuvre = false) {
   MultibodySimModel w;
   w.mb.bodies.push_back({"load", BodyKind::kRigid, 1.0, Vector3d(0.02, 0.02, 0.03)});
-  for (int k = 0; k < 3; ++k) w.mb.bodies.push_back({"uav", BodyKind::kRigid, 2.0, Vector3d(0.03, 0.03, 0.05)});
+  for (int k = 0; k < 3; ++k)
+    w.mb.bodies.push_back({"uav", BodyKind::kRigid, 2.0, Vector3d(0.03, 0.03, 0.05)});
   w.mb.stabilization.enabled = stabilized;
   w.load = 0;
   w.load_drag = {};
@@ -264,6 +267,10 @@ MultibodySimModel three_lift(double duration, bool stabilized) {
     u.params.drag = {};
     u.autopilot.mode = AutopilotMode::kIdealForce;
     u.force = Vector3d(2.0 * std::cos(a) + 0.3, 2.0 * std::sin(a), -(2.0 + 1.0 / 3) * 9.81 - 0.2);
+    if (manoeuvre) {
+      u.force_amplitude = Vector3d(1.0 * std::sin(a), -1.0 * std::cos(a), 0.5);
+      u.force_frequency = 0.3 + 0.1 * k;
+    }
     w.uavs.push_back(u);
   }
   w.initial[0].v = Vector3d(0.3, -0.2, 0.0);
@@ -282,12 +289,12 @@ double max_length_error(const MultibodySim& s) {
 
 }  // namespace
 
-// Rigid-cable length error with stabilization < 1e-9 m over 60 s of swinging under constant
-// forces; the drift without stabilization is reported.
+// Rigid-cable length error with stabilization < 1e-9 m over 60 s of swinging and
+// manoeuvring; the drift without stabilization is reported.
 TEST(Multibody, CableLengthDrift) {
   double worst[2] = {0, 0};
   for (int stab = 0; stab < 2; ++stab) {
-    MultibodySim s(three_lift(60.0, stab == 1), 1);
+    MultibodySim s(three_lift(60.0, stab == 1, true), 1);
     while (!s.done()) {
       ASSERT_FALSE(s.step().has_value());
       mb_kinematics(s.model().mb, const_cast<MbWorkspace&>(s.workspace()), s.state().x);
@@ -305,7 +312,8 @@ TEST(Multibody, PassiveEnergyDrift) {
   MultibodySim s(three_lift(60.0, true), 1);
   const auto energy = [&] {
     double e = mb_energy(s.model().mb, s.state().x);
-    for (const MbUav& u : s.model().uavs) e -= u.force.dot(mb_position(s.model().mb, s.state().x, u.body));
+    for (const MbUav& u : s.model().uavs)
+      e -= u.force.dot(mb_position(s.model().mb, s.state().x, u.body));
     return e;
   };
   const double E0 = energy();
@@ -315,8 +323,9 @@ TEST(Multibody, PassiveEnergyDrift) {
     worst = std::max(worst, std::abs(energy() - E0));
   }
   (void)kin_scale;
-  std::printf("[measured] multibody passive energy drift over 60 s: %.3e relative (|E0| = %.3f J)\n",
-              worst / std::abs(E0), std::abs(E0));
+  std::printf(
+      "[measured] multibody passive energy drift over 60 s: %.3e relative (|E0| = %.3f J)\n",
+      worst / std::abs(E0), std::abs(E0));
   EXPECT_LT(worst / std::abs(E0), 1e-8);
 }
 
@@ -348,7 +357,8 @@ TEST(Multibody, SlackDropAndSnap) {
         snapped = true;
         EXPECT_TRUE(s.state().active[0]);
         // Along-cable rate right after the impulse = -e x rate before (the uav barely moves).
-        const Vector3d u = (mb_position(m, s.state().x, 0) - mb_position(m, s.state().x, 1)).normalized();
+        const Vector3d u =
+            (mb_position(m, s.state().x, 0) - mb_position(m, s.state().x, 1)).normalized();
         const double before_rate = -u.dot(v_load + Vector3d(0, 0, 9.81e-3));
         const double after_rate =
             u.dot(mb_velocity(m, s.state().x, 0) - mb_velocity(m, s.state().x, 1));
@@ -365,7 +375,8 @@ TEST(Multibody, SlackDropAndSnap) {
 TEST(Multibody, ImpulseRestitutionLaw) {
   for (double e : {0.0, 0.3, 1.0}) {
     MultibodyModel m;
-    m.bodies = {{"a", BodyKind::kRigid, 2.0, Vector3d(0.03, 0.04, 0.05)}, {"b", BodyKind::kPoint, 0.5, Vector3d::Zero()}};
+    m.bodies = {{"a", BodyKind::kRigid, 2.0, Vector3d(0.03, 0.04, 0.05)},
+                {"b", BodyKind::kPoint, 0.5, Vector3d::Zero()}};
     CableSpec c;
     c.body_a = 0;
     c.body_b = 1;
@@ -374,7 +385,8 @@ TEST(Multibody, ImpulseRestitutionLaw) {
     m.cables = {c};
     m.finalize();
     MbVector x(m.nx);
-    mb_set_body(m, x, 0, Vector3d(0, 0, 0), Vector3d(0.1, 0, -0.5), Quat::Identity(), Vector3d(0.2, 0.1, 0));
+    mb_set_body(m, x, 0, Vector3d(0, 0, 0), Vector3d(0.1, 0, -0.5), Quat::Identity(),
+                Vector3d(0.2, 0.1, 0));
     MbWorkspace ws;
     ws.init(m);
     mb_kinematics(m, ws, x);

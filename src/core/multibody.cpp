@@ -30,7 +30,8 @@ void MbWorkspace::init(const MultibodyModel& m) {
   for (std::size_t b = 0; b < nb; ++b) {
     const int o = m.v_off[b];
     minv.segment<3>(o).setConstant(1.0 / m.bodies[b].mass);
-    if (m.bodies[b].kind == BodyKind::kRigid) minv.segment<3>(o + 3) = m.bodies[b].inertia.cwiseInverse();
+    if (m.bodies[b].kind == BodyKind::kRigid)
+      minv.segment<3>(o + 3) = m.bodies[b].inertia.cwiseInverse();
   }
   cable.assign(m.cables.size(), CableInfo{});
   rigid.clear();
@@ -88,7 +89,8 @@ void mb_kinematics(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x) 
       const Vec3 rn = m.bodies[b].kind == BodyKind::kRigid ? Vec3(ws.R[b] * r) : Vec3::Zero();
       pos = mb_position(m, x, b) + rn;
       // (4.38): d/dt (R r) = R (omega x r).
-      vel = mb_velocity(m, x, b) + ws.R[b] * ws.omega[b].cross(m.bodies[b].kind == BodyKind::kRigid ? r : Vec3::Zero());
+      vel = mb_velocity(m, x, b) +
+            ws.R[b] * ws.omega[b].cross(m.bodies[b].kind == BodyKind::kRigid ? r : Vec3::Zero());
     };
     Vec3 va, vb;
     end(c.body_a, c.r_a, ci.end_a, va);
@@ -249,14 +251,14 @@ void mb_derivative(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x,
       const Vec3& w = ws.omega[b];
       return Vec3(ws.R[b] * w.cross(w.cross(r)));
     };
-    const Vec3 va = mb_velocity(m, x, c.body_a) +
-                    (m.bodies[c.body_a].kind == BodyKind::kRigid
-                         ? Vec3(ws.R[c.body_a] * ws.omega[c.body_a].cross(c.r_a))
-                         : Vec3::Zero());
-    const Vec3 vb = mb_velocity(m, x, c.body_b) +
-                    (m.bodies[c.body_b].kind == BodyKind::kRigid
-                         ? Vec3(ws.R[c.body_b] * ws.omega[c.body_b].cross(c.r_b))
-                         : Vec3::Zero());
+    const Vec3 va =
+        mb_velocity(m, x, c.body_a) + (m.bodies[c.body_a].kind == BodyKind::kRigid
+                                           ? Vec3(ws.R[c.body_a] * ws.omega[c.body_a].cross(c.r_a))
+                                           : Vec3::Zero());
+    const Vec3 vb =
+        mb_velocity(m, x, c.body_b) + (m.bodies[c.body_b].kind == BodyKind::kRigid
+                                           ? Vec3(ws.R[c.body_b] * ws.omega[c.body_b].cross(c.r_b))
+                                           : Vec3::Zero());
     const Vec3 Ld = va - vb;
     double bi = -(Ld.squaredNorm() - ci.rate * ci.rate) / ci.length -
                 u.dot(ups(c.body_a, c.r_a) - ups(c.body_b, c.r_b));
@@ -425,7 +427,8 @@ void mb_project_velocities(const MultibodyModel& m, MbWorkspace& ws, MbVector& x
     if (!active[i] || ws.cable[i].length <= 0) continue;
     const CableSpec& c = m.cables[i];
     const Vec3 u = (ws.cable[i].end_a - ws.cable[i].end_b) / ws.cable[i].length;
-    const Vec6 ja = row_on(m, ws, c.body_a, c.r_a, u, 1.0), jb = row_on(m, ws, c.body_b, c.r_b, u, -1.0);
+    const Vec6 ja = row_on(m, ws, c.body_a, c.r_a, u, 1.0),
+               jb = row_on(m, ws, c.body_b, c.r_b, u, -1.0);
     ws.ja.row(k) = ja.transpose();
     ws.jb.row(k) = jb.transpose();
     ws.rhs(k) = -dot_on(m, ja, ws.nu, c.body_a) - dot_on(m, jb, ws.nu, c.body_b);
@@ -451,7 +454,8 @@ double mb_energy(const MultibodyModel& m, const MbVector& x) {
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     const int bi = static_cast<int>(b);
     const BodySpec& s = m.bodies[b];
-    e += 0.5 * s.mass * mb_velocity(m, x, bi).squaredNorm() - s.mass * m.g * mb_position(m, x, bi).z();
+    e += 0.5 * s.mass * mb_velocity(m, x, bi).squaredNorm() -
+         s.mass * m.g * mb_position(m, x, bi).z();
     if (s.kind == BodyKind::kRigid) {
       const Vec3 w = mb_body_rate(m, x, bi);
       e += 0.5 * w.dot(s.inertia.cwiseProduct(w));

@@ -27,7 +27,8 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
     state_.F_cmd[k] = model_.controller == MbControllerKind::kNone
                           ? model_.uavs[k].force
                           : Vec3(0, 0, -model_.uavs[k].params.mass * m.g);
-  for (std::size_t k = 0; k < nu; ++k) state_.setpoint[k].q_d = model_.initial[model_.uavs[k].body].q;
+  for (std::size_t k = 0; k < nu; ++k)
+    state_.setpoint[k].q_d = model_.initial[model_.uavs[k].body].q;
   loads_.force.assign(m.bodies.size(), Vec3::Zero());
   loads_.torque.assign(m.bodies.size(), Vec3::Zero());
   dx_.setZero(m.nx);
@@ -91,7 +92,8 @@ void MultibodySim::sense_and_control() {
   if (k % div_.control_every == 0) {
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
       const MbUav& uav = model_.uavs[u];
-      Vec3 F = uav.force;
+      Vec3 F = uav.force + uav.force_amplitude *
+                               std::sin(2.0 * 3.141592653589793 * uav.force_frequency * state_.t);
       if (model_.controller == MbControllerKind::kCancelConstraint)
         F = -state_.cable_force_meas[u] - uav.params.mass * Vec3(0, 0, m.g);
       state_.F_cmd[u] = F;

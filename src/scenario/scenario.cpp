@@ -250,6 +250,8 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
     read_multirotor(u, uav.params, uav.autopilot);
     uav.angular_damping = u.number("angular_damping", 0.0, non_negative());
     uav.force = u.vec3("force", Eigen::Vector3d(0, 0, -uav.params.mass * 9.81));
+    uav.force_amplitude = u.vec3("force_sine_amplitude", Eigen::Vector3d::Zero());
+    uav.force_frequency = u.number("force_sine_hz", 0.0, non_negative());
     w.initial.push_back(
         read_initial(u.child("initial"), Eigen::Vector3d(2.0 * static_cast<double>(k), 0, -10)));
     u.finish();

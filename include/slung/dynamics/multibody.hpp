@@ -23,21 +23,21 @@ enum class BodyKind { kRigid, kPoint };
 struct BodySpec {
   std::string name;
   BodyKind kind = BodyKind::kRigid;
-  double mass = 1.0;                       // kg
-  Vec3 inertia = Vec3(0.03, 0.03, 0.05);   // principal inertia about the CG (kg m^2), {b}
+  double mass = 1.0;                      // kg
+  Vec3 inertia = Vec3(0.03, 0.03, 0.05);  // principal inertia about the CG (kg m^2), {b}
 };
 
 enum class CableKind { kRigid, kElastic };
 
 struct CableSpec {
-  int body_a = 0, body_b = 1;   // indices into the body list; a is the "from" end
-  Vec3 r_a = Vec3::Zero();      // attachment on body a, {b_a} (m); ignored for a point body
-  Vec3 r_b = Vec3::Zero();      // attachment on body b, {b_b} (m)
-  double length = 1.0;          // unstretched length d (m)
+  int body_a = 0, body_b = 1;  // indices into the body list; a is the "from" end
+  Vec3 r_a = Vec3::Zero();     // attachment on body a, {b_a} (m); ignored for a point body
+  Vec3 r_b = Vec3::Zero();     // attachment on body b, {b_b} (m)
+  double length = 1.0;         // unstretched length d (m)
   CableKind kind = CableKind::kRigid;
-  double stiffness = 0.0;       // elastic: N/m, (7.19) sigma = k (|L| - d)
-  double damping = 0.0;         // elastic: N s/m on the stretch rate
-  double restitution = 0.0;     // rigid: along-cable restitution when it snaps taut, [0, 1]
+  double stiffness = 0.0;    // elastic: N/m, (7.19) sigma = k (|L| - d)
+  double damping = 0.0;      // elastic: N s/m on the stretch rate
+  double restitution = 0.0;  // rigid: along-cable restitution when it snaps taut, [0, 1]
 };
 
 // Drift stabilization of rigid cables (Baumgarte, Section 4.4.4): g'' + 2 alpha g' + beta^2 g = 0.
@@ -70,10 +70,10 @@ struct MbLoads {
 // Per-cable quantities of the last evaluation.
 struct CableInfo {
   Vec3 end_a = Vec3::Zero(), end_b = Vec3::Zero();  // attachment points in {n}
-  double length = 0.0;    // |L| (m)
-  double rate = 0.0;      // d|L|/dt (m/s)
-  double tension = 0.0;   // N, >= 0
-  bool active = false;    // rigid cable taut and in the constraint set
+  double length = 0.0;                              // |L| (m)
+  double rate = 0.0;                                // d|L|/dt (m/s)
+  double tension = 0.0;                             // N, >= 0
+  bool active = false;                              // rigid cable taut and in the constraint set
 };
 
 // Preallocated scratch space; build once per model with init().
@@ -90,9 +90,9 @@ struct MbWorkspace {
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
   std::vector<Vec3> f_tot, t_tot;
-  Eigen::VectorXd target;        // impulse targets (mb_resolve_taut)
+  Eigen::VectorXd target;          // impulse targets (mb_resolve_taut)
   std::vector<unsigned char> use;  // cable set of an impulse solve
-  std::vector<int> rigid;  // indices of the rigid cables; row k of K belongs to cable rigid[k]
+  std::vector<int> rigid;   // indices of the rigid cables; row k of K belongs to cable rigid[k]
   int fallback_solves = 0;  // rank-deficient constraint sets solved by the pseudo-inverse
 };
 

@@ -20,12 +20,14 @@ struct MbUav {
   int body = 0;
   MultirotorParams params;  // mass and inertia mirror the body; drag, thrust limits
   AutopilotParams autopilot;
-  double angular_damping = 0.0;  // rotor/aero damping torque -c omega (N m s/rad), {b}
-  Vec3 force = Vec3::Zero();     // constant command for controller kNone (N, {n})
+  double angular_damping = 0.0;         // rotor/aero damping torque -c omega (N m s/rad), {b}
+  Vec3 force = Vec3::Zero();            // command for controller kNone (N, {n}) ...
+  Vec3 force_amplitude = Vec3::Zero();  // ... plus amplitude sin(2 pi f t) (N)
+  double force_frequency = 0.0;         // f (Hz)
 };
 
 enum class MbControllerKind {
-  kNone,              // each multirotor holds its constant commanded force
+  kNone,              // each multirotor applies its scripted force (constant + sine)
   kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
 };
 
