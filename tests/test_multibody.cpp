@@ -228,7 +228,9 @@ TEST(Multibody, AgreesWithLagrangeMultiplierSolve) {
     for (Eigen::Index i = 0; i < p; ++i) {
       // Force on end a = 2 L lambda = -T u, so T = -2 |L| lambda (here |L| = d).
       const double T = -2 * m.cables[i].length * sol(n + i);
-      if (T > 0) EXPECT_NEAR(ws.cable[i].tension, T, 1e-8 * (1 + std::abs(T))) << "trial " << trial;
+      if (T > 0) {
+        EXPECT_NEAR(ws.cable[i].tension, T, 1e-8 * (1 + std::abs(T))) << "trial " << trial;
+      }
     }
   }
   std::printf("[measured] UK vs KKT accelerations: max relative difference %.3e\n", worst);
