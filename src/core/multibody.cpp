@@ -45,8 +45,7 @@ void MbWorkspace::init(const MultibodyModel& m) {
   target.setZero(p);
   use.assign(m.cables.size(), 0);
   K.setIdentity(p, p);
-  ldlt = Eigen::LDLT<Eigen::MatrixXd>(p);
-  cod = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(p, p);
+  // Factor once so the decompositions own storage of the right size (and a defined state).
   if (p > 0) {
     ldlt.compute(K);
     cod.compute(K);
