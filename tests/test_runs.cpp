@@ -107,3 +107,72 @@ TEST(Ch4Runs, ThreeOffsetAlignsWithWire) {
   EXPECT_LT(m.at("cable_length_error_max_m"), 1e-9);
   EXPECT_GT(m.at("tension_max_n"), 0.5 * 9.81 / 3);
 }
+
+// Section 7.4 (Design 1): the load mass (sum of vertical deltas over g) within 2 % of 3 kg, the
+// wind bias within 5 % of the true force, inter-UAV distances settle slightly below Delta.
+TEST(Ch7Runs, Design1EstimatesLoadAndWind) {
+  const auto m = run("ch7_design1").metrics;
+  print("ch7_design1 load_mass_estimate_kg", m.at("load_mass_estimate_kg"));
+  print("ch7_design1 wind_bias_error_pct", m.at("wind_bias_error_pct"));
+  EXPECT_NEAR(m.at("load_mass_estimate_kg"), 3.0, 0.06);
+  EXPECT_LT(m.at("wind_bias_error_pct"), 5.0);
+  for (int l = 1; l <= 3; ++l) {
+    const double d = m.at("link" + std::to_string(l) + "_distance_final_m");
+    print("ch7_design1 link" + std::to_string(l) + "_distance_final_m", d);
+    EXPECT_LT(d, 2.0);
+    EXPECT_GT(d, 1.5);
+  }
+}
+
+// Section 7.6 (Design 2): link errors below 1 cm in steady transit, estimates within 5 % of
+// the true per-vehicle disturbance; a time-varying mission velocity keeps the links bounded.
+TEST(Ch7Runs, Design2ConvergesInTransit) {
+  const auto m = run("ch7_design2").metrics;
+  print("ch7_design2 link_error_max_last10s_m", m.at("link_error_max_last10s_m"));
+  print("ch7_design2 estimate_error_max_pct", m.at("estimate_error_max_pct"));
+  EXPECT_LT(m.at("link_error_max_last10s_m"), 0.01);
+  EXPECT_LT(m.at("estimate_error_max_pct"), 5.0);
+  const auto tv = run("ch7_design2",
+                      {"controller.mission.segments=[{t: 0, v: [1, 0, 0]}, {t: 30, v: [2, 1, 0]},"
+                       " {t: 45, v: [0, -1, 0]}, {t: 55, v: [1, 0, 0]}]"},
+                      "_varying")
+                      .metrics;
+  print("ch7_design2 time-varying v(t): link_error_max_after5s_m",
+        tv.at("link_error_max_after5s_m"));
+  EXPECT_LT(tv.at("link_error_max_after5s_m"), 0.5);
+  EXPECT_LT(tv.at("link_error_max_last10s_m"), 0.05);
+}
+
+// Section 7.7: the field scenarios fly their missions; mean link error per link (Table 7.1) is
+// printed; the too-low bias limit saturates with the heavy load only, and without it the
+// heavy load's mass is estimated.
+TEST(Ch7Runs, FieldTrials) {
+  const auto light = run("ch7_field_light").metrics, heavy = run("ch7_field_heavy").metrics;
+  for (int l = 1; l <= 3; ++l) {
+    const std::string k = "link" + std::to_string(l) + "_error_mean_m";
+    print("ch7_field_light " + k, light.at(k));
+    print("ch7_field_heavy " + k, heavy.at(k));
+    EXPECT_LT(light.at(k), 1.0);
+    EXPECT_LT(heavy.at(k), 1.5);
+  }
+  EXPECT_EQ(light.at("saturation_active_pct"), 0.0);
+  EXPECT_GT(heavy.at("saturation_active_pct"), 10.0);
+  const auto unsat =
+      run("ch7_field_heavy", {"controller.saturation.enabled=false"}, "_unsat").metrics;
+  print("ch7_field_heavy unsaturated link1_error_mean_m", unsat.at("link1_error_mean_m"));
+  EXPECT_NEAR(unsat.at("load_mass_estimate_kg"), 2.2, 0.15);
+  EXPECT_LT(unsat.at("link1_error_mean_m") + unsat.at("link2_error_mean_m") +
+                unsat.at("link3_error_mean_m"),
+            heavy.at("link1_error_mean_m") + heavy.at("link2_error_mean_m") +
+                heavy.at("link3_error_mean_m"));
+}
+
+// Six vehicles on a ring graph (each sees two neighbours) converge with one load.
+TEST(Ch7Runs, Ring6Converges) {
+  const auto m = run("ch7_ring6").metrics;
+  print("ch7_ring6 link_error_max_last10s_m", m.at("link_error_max_last10s_m"));
+  print("ch7_ring6 estimate_error_max_pct", m.at("estimate_error_max_pct"));
+  EXPECT_LT(m.at("link_error_max_last10s_m"), 0.1);
+  EXPECT_LT(m.at("estimate_error_max_pct"), 5.0);
+  EXPECT_NEAR(m.at("load_mass_estimate_kg"), 4.0, 0.2);
+}

@@ -207,3 +207,19 @@ TEST(Scenario, MultibodyInitialDistanceChecked) {
                              "{from: uav1, to: load, length: 2.4, kind: elastic}")),
             "");
 }
+
+TEST(Scenario, PassivityGraphMustBeConnected) {
+  const std::string base = std::string(kMultibody) +
+                           "controller:\n  type: passivity\n  graph:\n    type: edges\n"
+                           "    edges:\n      - {head: 1, tail: 2}\n";
+  EXPECT_EQ(error_of(base), "");
+  const std::string three =
+      replace(replace(base, "load:\n", "  - {mass: 2.5, initial: {p: [0, 1.5, -10]}}\nload:\n"),
+              "  - {from: uav2, to: load, length: 2.5}\n",
+              "  - {from: uav2, to: load, length: 2.5}\n  - {from: uav3, to: load, length: 2.5}\n");
+  const std::string e = error_of(three);
+  EXPECT_NE(e.find("key 'controller.graph.edges': the UAV graph is not connected (3 vehicles, 1 "
+                   "edges)"),
+            std::string::npos)
+      << e;
+}

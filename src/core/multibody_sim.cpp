@@ -23,12 +23,23 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
   state_.F_cmd.assign(nu, Vec3::Zero());
   state_.cable_force_meas.assign(nu, Vec3::Zero());
   // Until the first control update each multirotor holds its weight (or its set force).
-  for (std::size_t k = 0; k < nu; ++k)
-    state_.F_cmd[k] = model_.controller == MbControllerKind::kNone
-                          ? model_.uavs[k].force
-                          : Vec3(0, 0, -model_.uavs[k].params.mass * m.g);
+  for (std::size_t k = 0; k < nu; ++k) {
+    const MbUav& u = model_.uavs[k];
+    state_.F_cmd[k] =
+        model_.controller == MbControllerKind::kNone ? u.force : Vec3(0, 0, -u.params.mass * m.g);
+    if (u.autopilot.mode == AutopilotMode::kAttitude) {
+      const Vec3 e = euler_zyx(model_.initial[u.body].q.toRotationMatrix());
+      state_.setpoint[k] = autopilot_setpoint(u.autopilot, u.params, state_.F_cmd[k], e.z());
+    }
+  }
   for (std::size_t k = 0; k < nu; ++k)
     state_.setpoint[k].q_d = model_.initial[model_.uavs[k].body].q;
+  if (model_.controller == MbControllerKind::kPassivity) {
+    state_.pv.assign(nu, PassivityVehicleState{});
+    state_.z_d = desired_links(model_.passivity);
+    state_.z.assign(state_.z_d.size(), Vec3::Zero());
+    state_.z_dot.assign(state_.z_d.size(), Vec3::Zero());
+  }
   loads_.force.assign(m.bodies.size(), Vec3::Zero());
   loads_.torque.assign(m.bodies.size(), Vec3::Zero());
   dx_.setZero(m.nx);
@@ -90,17 +101,38 @@ void MultibodySim::sense_and_control() {
     }
   }
   if (k % div_.control_every == 0) {
+    const double dtc = static_cast<double>(div_.control_every) * model_.rates.dt;
+    if (model_.controller == MbControllerKind::kPassivity) {
+      // Relative positions and velocities along the graph edges (perfect relative sensing).
+      const FormationGraph& g = model_.passivity.graph;
+      for (std::size_t e = 0; e < g.edges.size(); ++e) {
+        const int h = model_.uavs[g.edges[e].first].body, t = model_.uavs[g.edges[e].second].body;
+        state_.z[e] = mb_position(m, state_.x, h) - mb_position(m, state_.x, t);
+        state_.z_dot[e] = mb_velocity(m, state_.x, h) - mb_velocity(m, state_.x, t);
+      }
+    }
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
       const MbUav& uav = model_.uavs[u];
       Vec3 F = uav.force + uav.force_amplitude *
                                std::sin(2.0 * 3.141592653589793 * uav.force_frequency * state_.t);
       if (model_.controller == MbControllerKind::kCancelConstraint)
         F = -state_.cable_force_meas[u] - uav.params.mass * Vec3(0, 0, m.g);
+      if (model_.controller == MbControllerKind::kPassivity) {
+        PassivityInput in;
+        in.v = mb_velocity(m, state_.x, uav.body);
+        in.mass = uav.params.mass;
+        in.z = &state_.z;
+        in.z_dot = &state_.z_dot;
+        F = passivity_update(model_.passivity, static_cast<int>(u), state_.pv[u], in, state_.z_d,
+                             state_.mission, dtc);
+      }
       state_.F_cmd[u] = F;
       const Vec3 e = euler_zyx(mb_attitude(m, state_.x, uav.body).toRotationMatrix());
       if (uav.autopilot.mode == AutopilotMode::kAttitude)
         state_.setpoint[u] = autopilot_setpoint(uav.autopilot, uav.params, F, e.z());
     }
+    if (model_.controller == MbControllerKind::kPassivity)
+      mission_advance(model_.passivity.mission, state_.mission, state_.t, dtc);
   }
 }
 
@@ -154,6 +186,22 @@ std::vector<std::string> MultibodySim::columns() const {
   }
   vec("wind.v");
   c.push_back("energy");
+  if (model_.controller == MbControllerKind::kPassivity) {
+    const bool d1 = model_.passivity.design == 1;
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      const std::string u = "uav" + std::to_string(k + 1) + ".ctrl.";
+      vec(u + (d1 ? "delta" : "theta_hat"));
+      vec(u + "u");
+      vec(u + "xi");
+    }
+    for (std::size_t e = 0; e < model_.passivity.graph.edges.size(); ++e) {
+      const std::string l = "link" + std::to_string(e + 1);
+      c.push_back(l + ".error");
+      c.push_back(l + ".distance");
+    }
+    vec("ref.v");
+    vec("ref.a");
+  }
   return c;
 }
 
@@ -205,6 +253,23 @@ void MultibodySim::log_row(double* row) {
   }
   put(W);
   row[i++] = mb_energy(m, state_.x);
+  if (model_.controller == MbControllerKind::kPassivity) {
+    const bool d1 = model_.passivity.design == 1;
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      put(d1 ? state_.pv[k].delta : state_.pv[k].theta_hat);
+      put(state_.pv[k].u);
+      put(state_.pv[k].xi);
+    }
+    const FormationGraph& g = model_.passivity.graph;
+    for (std::size_t e = 0; e < g.edges.size(); ++e) {
+      const Vec3 z = mb_position(m, state_.x, model_.uavs[g.edges[e].first].body) -
+                     mb_position(m, state_.x, model_.uavs[g.edges[e].second].body);
+      row[i++] = (z - state_.z_d[e]).norm();
+      row[i++] = z.norm();
+    }
+    put(state_.mission.v);
+    put(state_.mission.v_dot);
+  }
 }
 
 }  // namespace slung

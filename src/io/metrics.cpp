@@ -1,5 +1,6 @@
 #include "io/metrics.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -168,6 +169,80 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   return m;
 }
 
+namespace {
+
+// Chapter 7: link errors, estimates against the truth, saturation.
+void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  const double t_end = t.back();
+  const bool d1 = m.passivity.design == 1;
+  const std::size_t nl = m.passivity.graph.edges.size();
+  double worst_last = 0, worst_all = 0;
+  for (std::size_t e = 0; e < nl; ++e) {
+    const std::string l = "link" + std::to_string(e + 1);
+    const auto &err = s[l + ".error"], &dist = s[l + ".distance"];
+    double sum = 0, last = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sum += err[i];
+      if (t[i] >= t_end - 10.0) last = std::max(last, err[i]);
+      if (t[i] >= 5.0) worst_all = std::max(worst_all, err[i]);
+    }
+    out[l + "_error_mean_m"] = sum / static_cast<double>(n);
+    out[l + "_error_max_last10s_m"] = last;
+    out[l + "_distance_final_m"] = dist.back();
+    worst_last = std::max(worst_last, last);
+  }
+  out["link_error_max_last10s_m"] = worst_last;
+  out["link_error_max_after5s_m"] = worst_all;
+  // Estimates (delta or theta_hat) against the true disturbance on each vehicle (cable force
+  // at the load cell + drag), both averaged over the last 10 s.
+  const std::string est = d1 ? ".ctrl.delta" : ".ctrl.theta_hat";
+  double mass_est = 0, worst_pct = 0, sat_time = 0;
+  Eigen::Vector3d wind_est = Eigen::Vector3d::Zero(), wind_true = Eigen::Vector3d::Zero();
+  std::vector<char> saturated(n, 0);
+  for (std::size_t k = 0; k < m.uavs.size(); ++k) {
+    const std::string u = "uav" + std::to_string(k + 1);
+    const Col3 th(s, u + est), fe(s, u + ".f_ext"), fc(s, u + ".ctrl.cable_force");
+    Eigen::Vector3d e_mean = Eigen::Vector3d::Zero(), t_mean = Eigen::Vector3d::Zero();
+    double cnt = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.passivity.saturate && th.norm(i) >= m.passivity.theta_max * (1 - 1e-9))
+        saturated[i] = 1;
+      if (t[i] < t_end - 10.0) continue;
+      e_mean += Eigen::Vector3d((*th.x)[i], (*th.y)[i], (*th.z)[i]);
+      t_mean += Eigen::Vector3d((*fe.x)[i] + (*fc.x)[i], (*fe.y)[i] + (*fc.y)[i],
+                                (*fe.z)[i] + (*fc.z)[i]);
+      cnt += 1;
+    }
+    e_mean /= cnt;
+    t_mean /= cnt;
+    mass_est += e_mean.z() / m.passivity.g;
+    // Design 1's delta also carries the formation force; Design 2's theta_hat is the disturbance.
+    if (!d1) {
+      const double pct = 100.0 * (e_mean - t_mean).norm() / std::max(t_mean.norm(), 1e-9);
+      out[u + "_estimate_error_pct"] = pct;
+      worst_pct = std::max(worst_pct, pct);
+    }
+    wind_est.head<2>() += e_mean.head<2>() / static_cast<double>(m.uavs.size());
+    Eigen::Vector3d drag = Eigen::Vector3d::Zero();
+    double c2 = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (t[i] >= t_end - 10.0) drag += Eigen::Vector3d((*fe.x)[i], (*fe.y)[i], 0), c2 += 1;
+    wind_true.head<2>() += drag.head<2>() / c2 / static_cast<double>(m.uavs.size());
+  }
+  for (char c : saturated) sat_time += c;
+  out["load_mass_estimate_kg"] = mass_est;
+  out["wind_bias_estimate_n"] = wind_est.norm();
+  out["wind_bias_true_n"] = wind_true.norm();
+  if (wind_true.norm() > 0)
+    out["wind_bias_error_pct"] = 100.0 * (wind_est - wind_true).norm() / wind_true.norm();
+  if (!d1) out["estimate_error_max_pct"] = worst_pct;
+  out["saturation_active_pct"] = 100.0 * sat_time / static_cast<double>(n);
+}
+
+}  // namespace
+
 Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
   Metrics out;
   const auto& t = s["t"];
@@ -217,6 +292,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
     worst_align = std::max(worst_align, deg);
   }
   out["wire_alignment_error_max_deg"] = worst_align;
+  if (m.controller == MbControllerKind::kPassivity) passivity_metrics(s, m, out);
   return out;
 }
 

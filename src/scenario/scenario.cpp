@@ -228,6 +228,74 @@ MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
   return in;
 }
 
+// Chapter 7 formation controller of a multibody scenario.
+void read_passivity(Section& ctl, MultibodySimModel& w) {
+  PassivityParams& p = w.passivity;
+  const int n = static_cast<int>(w.uavs.size());
+  p.design = static_cast<int>(ctl.integer("design", 2, 1, 2));
+  Section gs = ctl.child("graph");
+  const std::string gt = gs.choice("type", "complete", {"complete", "ring", "edges"});
+  std::vector<Section> edges = gs.list("edges");
+  if (gt == "edges") {
+    p.graph.n = n;
+    for (Section& e : edges) {
+      const long h = e.integer("head", 1, 1, n), t = e.integer("tail", 2, 1, n);
+      if (h == t) e.fail("tail", "an edge must join two different vehicles");
+      e.finish();
+      p.graph.edges.emplace_back(static_cast<int>(h - 1), static_cast<int>(t - 1));
+    }
+    if (p.graph.edges.empty()) gs.fail("edges", "must list the edges for graph type 'edges'");
+  } else {
+    p.graph = gt == "ring" ? ring_graph(n) : complete_graph(n);
+  }
+  if (!is_connected(p.graph))
+    gs.fail("edges", fmt::format("the UAV graph is not connected ({} vehicles, {} edges)", n,
+                                 p.graph.edges.size()));
+  gs.finish();
+  // Desired positions x^d: default the initial formation (as in the field trial).
+  std::vector<Section> xd = ctl.list("desired");
+  if (!xd.empty() && static_cast<int>(xd.size()) != n)
+    ctl.fail("desired",
+             fmt::format("must list {} desired positions, one per vehicle (got {})", n, xd.size()));
+  for (int i = 0; i < n; ++i) {
+    if (xd.empty()) {
+      p.x_d.push_back(w.initial[static_cast<std::size_t>(i)].p);
+    } else {
+      p.x_d.push_back(xd[static_cast<std::size_t>(i)].vec3("p", Eigen::Vector3d::Zero()));
+      xd[static_cast<std::size_t>(i)].finish();
+    }
+  }
+  Section g = ctl.child("gains");
+  p.spring = g.choice("spring", "linear", {"linear", "cubic"}) == "cubic" ? SpringKind::kCubic
+                                                                          : SpringKind::kLinear;
+  p.kappa = g.vec3("kappa", p.kappa, positive());
+  p.kappa3 = g.number("kappa3", 0.0, non_negative());
+  p.k_v = g.number("k_v", p.k_v, positive());
+  p.k_delta = g.number("k_delta", p.k_delta, positive());
+  p.k = g.number("k", p.k, positive());
+  p.Gamma = g.vec3("Gamma", p.Gamma, positive());
+  p.Lambda = g.vec3("Lambda", p.Lambda, positive());
+  g.finish();
+  Section sat = ctl.child("saturation");
+  p.saturate = sat.boolean("enabled", false);
+  p.theta_max = sat.number("theta_max", 20.0, positive());
+  sat.finish();
+  Section mi = ctl.child("mission");
+  p.mission.accel_max = mi.number("accel_max", 1.0, positive());
+  double last_t = -1;
+  for (Section seg : mi.list("segments")) {
+    MissionSegment ms;
+    ms.t = seg.number("t", 0.0, non_negative());
+    if (ms.t < last_t)
+      seg.fail("t", fmt::format("segments must be in time order (got {} after {})", ms.t, last_t));
+    last_t = ms.t;
+    ms.v = seg.vec3("v", Eigen::Vector3d::Zero());
+    seg.finish();
+    p.mission.segments.push_back(ms);
+  }
+  mi.finish();
+}
+
 void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   MultibodySimModel& w = sc.multibody;
   read_rates(root, {w.rates, w.integrator, w.rk45}, sc.seed, seed_override);
@@ -330,10 +398,13 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   read_wind(root.child("wind"), w.wind);
   read_sensors_and_log(root, w.rates);
   Section ctl = root.child("controller");
-  const std::string type = ctl.choice("type", "none", {"none", "cancel_constraint"});
-  w.controller = type == "none" ? MbControllerKind::kNone : MbControllerKind::kCancelConstraint;
+  const std::string type = ctl.choice("type", "none", {"none", "cancel_constraint", "passivity"});
+  w.controller = type == "none"                ? MbControllerKind::kNone
+                 : type == "cancel_constraint" ? MbControllerKind::kCancelConstraint
+                                               : MbControllerKind::kPassivity;
   w.rates.control_period = ctl.number("period", 0.01, positive());
   check_period(ctl, "period", w.rates.control_period, w.rates.dt);
+  if (w.controller == MbControllerKind::kPassivity) read_passivity(ctl, w);
   ctl.finish();
   read_log(root, w.rates);
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "slung/control/passivity.hpp"
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
 #include "slung/sim/integrators.hpp"
@@ -29,6 +30,7 @@ struct MbUav {
 enum class MbControllerKind {
   kNone,              // each multirotor applies its scripted force (constant + sine)
   kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
+  kPassivity,         // Chapter 7 formation control, Design 1 or 2 (passivity.design)
 };
 
 struct MbInitialBody {
@@ -48,6 +50,7 @@ struct MultibodySimModel {
   MbControllerKind controller = MbControllerKind::kNone;
   std::vector<MbInitialBody> initial;  // per body; velocities projected onto taut cables
   std::vector<bool> initially_slack;   // per cable
+  PassivityParams passivity;           // for kPassivity; graph vertices are uav indices
 };
 
 struct MultibodySimState {
@@ -62,6 +65,10 @@ struct MultibodySimState {
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
   long snaps = 0;  // cables that snapped taut
+  // Chapter 7 controllers: per-vehicle states, the mission velocity, link measurements.
+  std::vector<PassivityVehicleState> pv;
+  MissionState mission;
+  std::vector<Vec3> z, z_dot, z_d;
 };
 
 class MultibodySim {
