@@ -58,7 +58,9 @@ TEST(Mission, AccelerationLimitedVelocity) {
   for (int i = 0; i < 1000; ++i, t += 0.01) {
     mission_advance(p, s, t, 0.01);
     ASSERT_LE(s.v_dot.norm(), 0.5 + 1e-12);
-    if (t > 2.1 && t < 5.0) EXPECT_NEAR(s.v.x(), 1.0, 1e-12);
+    if (t > 2.1 && t < 5.0) {
+      EXPECT_NEAR(s.v.x(), 1.0, 1e-12);
+    }
   }
   EXPECT_NEAR(s.v.norm(), 0.0, 1e-12);
 }
