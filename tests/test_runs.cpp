@@ -176,3 +176,20 @@ TEST(Ch7Runs, Ring6Converges) {
   EXPECT_LT(m.at("estimate_error_max_pct"), 5.0);
   EXPECT_NEAR(m.at("load_mass_estimate_kg"), 4.0, 0.2);
 }
+
+// Section 5.2.1 / 5.2.3: the formation angles within 1 deg; the load carried to [1, 5, 0]
+// within 0.1 m with the formation error below 2 deg during transport.
+TEST(Ch5Runs, FormationAndTransport) {
+  const auto f = run("ch5_formation").metrics;
+  print("ch5_formation formation_error_final_deg", f.at("formation_error_final_deg"));
+  print("ch5_formation formation_settling_time_s", f.at("formation_settling_time_s"));
+  print("ch5_formation load_drift_m", f.at("load_drift_m"));
+  EXPECT_LT(f.at("formation_error_final_deg"), 1.0);
+  EXPECT_LT(f.at("formation_settling_time_s"), 20.0);
+  const auto t = run("ch5_transport").metrics;
+  print("ch5_transport load_final_error_m", t.at("load_final_error_m"));
+  print("ch5_transport formation_error_max_transport_deg",
+        t.at("formation_error_max_transport_deg"));
+  EXPECT_LT(t.at("load_final_error_m"), 0.1);
+  EXPECT_LT(t.at("formation_error_max_transport_deg"), 2.0);
+}

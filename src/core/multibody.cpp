@@ -319,6 +319,7 @@ ActiveSet mb_initial_active(const MultibodyModel& m, const std::vector<bool>& sl
 
 int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, ActiveSet& active) {
   mb_kinematics(m, ws, x);
+  for (CableInfo& ci : ws.cable) ci.impulse = 0.0;
   const int p = static_cast<int>(ws.rigid.size());
   // Newly taut: slack rigid cables now at or beyond their length and still separating.
   int snapped = 0;
@@ -376,6 +377,7 @@ int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, Activ
     const CableSpec& c = m.cables[i];
     add_on(m, ws.ja.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_a);
     add_on(m, ws.jb.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_b);
+    ws.cable[i].impulse = std::max(0.0, -ws.lambda(k));
   }
   // Position projection onto |L_i| = d_i (one Gauss-Newton step, mass weighted).
   for (int k = 0; k < p; ++k) {

@@ -22,6 +22,7 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
   state_.setpoint.assign(nu, AutopilotSetpoint{});
   state_.F_cmd.assign(nu, Vec3::Zero());
   state_.cable_force_meas.assign(nu, Vec3::Zero());
+  state_.cable_force_int.assign(nu, Vec3::Zero());
   // Until the first control update each multirotor holds its weight (or its set force).
   for (std::size_t k = 0; k < nu; ++k) {
     const MbUav& u = model_.uavs[k];
@@ -40,6 +41,9 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
     state_.z.assign(state_.z_d.size(), Vec3::Zero());
     state_.z_dot.assign(state_.z_d.size(), Vec3::Zero());
   }
+  if (model_.controller == MbControllerKind::kKinematic)
+    state_.kv.assign(nu, KinematicVehicleState{});
+  state_.acc_meas.assign(nu, Vec3::Zero());
   loads_.force.assign(m.bodies.size(), Vec3::Zero());
   loads_.torque.assign(m.bodies.size(), Vec3::Zero());
   dx_.setZero(m.nx);
@@ -82,23 +86,37 @@ void MultibodySim::derivative(double t, const MbVector& x, MbVector& dx) {
   mb_derivative(model_.mb, ws_, x, loads_, dx, state_.active, false);
 }
 
+void MultibodySim::cable_force_now(int u, double scale_tension, double scale_impulse,
+                                   Vec3& f) const {
+  const MultibodyModel& m = model_.mb;
+  f.setZero();
+  for (std::size_t i = 0; i < m.cables.size(); ++i) {
+    const CableSpec& c = m.cables[i];
+    const CableInfo& ci = ws_.cable[i];
+    if (ci.length <= 0) continue;
+    const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;  // from end a toward end b
+    const double amount = scale_tension * ci.tension + scale_impulse * ci.impulse;
+    if (c.body_a == model_.uavs[u].body) f += amount * dir;
+    if (c.body_b == model_.uavs[u].body) f -= amount * dir;
+  }
+}
+
 void MultibodySim::sense_and_control() {
   const long k = state_.tick;
   const MultibodyModel& m = model_.mb;
   if (k % div_.sensor_every == 0) {
-    // Load cells: the sum of the cable forces acting on each multirotor.
+    // Load cells: the mean cable force on each multirotor since the last sample, impulses of
+    // cables snapping taut included (a load cell integrates them); the first sample is the
+    // instantaneous force.
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
-      Vec3 f = Vec3::Zero();
-      for (std::size_t i = 0; i < m.cables.size(); ++i) {
-        const CableSpec& c = m.cables[i];
-        const CableInfo& ci = ws_.cable[i];
-        if (ci.length <= 0) continue;
-        const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;  // from end a toward end b
-        if (c.body_a == model_.uavs[u].body) f += ci.tension * dir;
-        if (c.body_b == model_.uavs[u].body) f -= ci.tension * dir;
-      }
+      Vec3 f = state_.cable_force_int[u] / std::max(state_.cable_int_time, 1e-12);
+      if (state_.cable_int_time == 0.0) cable_force_now(static_cast<int>(u), 1.0, 0.0, f);
       state_.cable_force_meas[u] = f;
+      state_.cable_force_int[u].setZero();
+      // IMU: the acceleration of the last dynamics evaluation.
+      state_.acc_meas[u] = ws_.acc.segment<3>(m.v_off[model_.uavs[u].body]);
     }
+    state_.cable_int_time = 0.0;
   }
   if (k % div_.control_every == 0) {
     const double dtc = static_cast<double>(div_.control_every) * model_.rates.dt;
@@ -117,6 +135,18 @@ void MultibodySim::sense_and_control() {
                                std::sin(2.0 * 3.141592653589793 * uav.force_frequency * state_.t);
       if (model_.controller == MbControllerKind::kCancelConstraint)
         F = -state_.cable_force_meas[u] - uav.params.mass * Vec3(0, 0, m.g);
+      if (model_.controller == MbControllerKind::kKinematic) {
+        KinematicInput in;
+        in.mass = uav.params.mass;
+        in.p = mb_position(m, state_.x, uav.body);
+        in.v = mb_velocity(m, state_.x, uav.body);
+        in.a = state_.acc_meas[u];
+        in.tension = state_.cable_force_meas[u].norm();
+        // (5.16)-(5.17): wire angles from the relative position of vehicle and load.
+        in.wire = wire_angles(in.p - mb_position(m, state_.x, model_.load));
+        F = kinematic_update(model_.kinematic, static_cast<int>(u), state_.kv[u], in, state_.t,
+                             dtc);
+      }
       if (model_.controller == MbControllerKind::kPassivity) {
         PassivityInput in;
         in.v = mb_velocity(m, state_.x, uav.body);
@@ -143,6 +173,13 @@ std::optional<std::string> MultibodySim::step() {
   // The active set (which rigid cables pull) is chosen at the start of the step and held.
   loads(state_.t, state_.x, loads_);
   mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
+  // Load-cell integrals: tension over the step (rectangle rule at the step start).
+  for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
+    Vec3 f_now;
+    cable_force_now(static_cast<int>(u), dt, 0.0, f_now);
+    state_.cable_force_int[u] += f_now;
+  }
+  state_.cable_int_time += dt;
   const auto f = [this](double t, const MbVector& x, MbVector& dx) { derivative(t, x, dx); };
   if (model_.integrator == IntegratorKind::kRk4)
     rk4_step(f, state_.t, state_.x, dt, buf_);
@@ -151,7 +188,15 @@ std::optional<std::string> MultibodySim::step() {
   for (std::size_t b = 0; b < m.bodies.size(); ++b)
     if (m.bodies[b].kind == BodyKind::kRigid) state_.x.segment<4>(m.x_off[b] + 6).normalize();
   // Slack cables that reached their length snap taut (impulse + projection).
-  state_.snaps += mb_resolve_taut(m, ws_, state_.x, state_.active);
+  const int snapped = mb_resolve_taut(m, ws_, state_.x, state_.active);
+  if (snapped > 0) {
+    state_.snaps += snapped;
+    for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
+      Vec3 f_imp;
+      cable_force_now(static_cast<int>(u), 0.0, 1.0, f_imp);
+      state_.cable_force_int[u] += f_imp;
+    }
+  }
   wind_advance(model_.wind, state_.wind, dt);
   ++state_.tick;
   state_.t = static_cast<double>(state_.tick) * dt;
@@ -201,6 +246,13 @@ std::vector<std::string> MultibodySim::columns() const {
     }
     vec("ref.v");
     vec("ref.a");
+  }
+  if (model_.controller == MbControllerKind::kKinematic) {
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      const std::string u = "uav" + std::to_string(k + 1) + ".ctrl.";
+      for (const char* n : {"mu", "l", "mu_err", "l_err", "transporting"}) c.push_back(u + n);
+      vec(u + "v_d");
+    }
   }
   return c;
 }
@@ -269,6 +321,19 @@ void MultibodySim::log_row(double* row) {
     }
     put(state_.mission.v);
     put(state_.mission.v_dot);
+  }
+  if (model_.controller == MbControllerKind::kKinematic) {
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      const WireAngles w = wire_angles(mb_position(m, state_.x, model_.uavs[k].body) -
+                                       mb_position(m, state_.x, model_.load));
+      const KinematicVehicleState& s = state_.kv[k];
+      row[i++] = w.mu;
+      row[i++] = w.l;
+      row[i++] = s.mu_err;
+      row[i++] = s.l_err;
+      row[i++] = s.transporting ? 1.0 : 0.0;
+      put(s.v_d);
+    }
   }
 }
 

@@ -241,6 +241,39 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
   out["saturation_active_pct"] = 100.0 * sat_time / static_cast<double>(n);
 }
 
+// Chapter 5: formation angle errors, settling, load drift and transport accuracy.
+void kinematic_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  constexpr double kDeg = 180.0 / 3.141592653589793;
+  double final_err = 0, settle = 0, during = 0, drift = 0;
+  const Col3 lp(s, "load.p");
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = 0;
+    bool transporting = false;
+    for (std::size_t k = 0; k < m.uavs.size(); ++k) {
+      const std::string u = "uav" + std::to_string(k + 1) + ".ctrl.";
+      e = std::max({e, std::abs(s[u + "mu_err"][i]), std::abs(s[u + "l_err"][i])});
+      transporting = transporting || s[u + "transporting"][i] > 0.5;
+    }
+    e *= kDeg;
+    if (e > 1.0) settle = t[i];
+    if (transporting) during = std::max(during, e);
+    if (!transporting) drift = std::max(drift, lp.dist(i, lp, 0));
+    if (i + 1 == n) final_err = e;
+  }
+  out["formation_error_final_deg"] = final_err;
+  out["formation_settling_time_s"] = settle;
+  out["load_drift_m"] = drift;
+  if (m.kinematic.transport) {
+    const std::size_t l = n - 1;
+    out["load_final_error_m"] = std::hypot((*lp.x)[l] - m.kinematic.load_target.x(),
+                                           (*lp.y)[l] - m.kinematic.load_target.y(),
+                                           (*lp.z)[l] - m.kinematic.load_target.z());
+    out["formation_error_max_transport_deg"] = during;
+  }
+}
+
 }  // namespace
 
 Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
@@ -293,6 +326,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
   }
   out["wire_alignment_error_max_deg"] = worst_align;
   if (m.controller == MbControllerKind::kPassivity) passivity_metrics(s, m, out);
+  if (m.controller == MbControllerKind::kKinematic) kinematic_metrics(s, m, out);
   return out;
 }
 

@@ -296,6 +296,46 @@ void read_passivity(Section& ctl, MultibodySimModel& w) {
   mi.finish();
 }
 
+// Chapter 5 kinematic controller: vehicle k must hang on cable k to the load.
+void read_kinematic(Section& ctl, MultibodySimModel& w) {
+  KinematicParams& p = w.kinematic;
+  const std::size_t n = w.uavs.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool ok = k < w.mb.cables.size() && w.mb.cables[k].body_a == static_cast<int>(k) &&
+                    w.mb.cables[k].body_b == w.load;
+    if (!ok)
+      ctl.fail("type", fmt::format("the kinematic controller needs cable {} from uav{} to load "
+                                   "(each vehicle measures its own wire)",
+                                   k + 1, k + 1));
+  }
+  p.k1 = ctl.number("k1", p.k1, positive());
+  p.k2 = ctl.number("k2", p.k2, positive());
+  p.Kp = ctl.vec3("Kp", p.Kp, positive());
+  p.Kd = ctl.vec3("Kd", p.Kd, non_negative());
+  p.v_max = ctl.number("v_max", p.v_max, positive());
+  const Eigen::VectorXd mu =
+      ctl.vector("mu_d_deg", Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), 45.0),
+                 static_cast<Eigen::Index>(n), in_range(-89.0, 90.0));
+  Eigen::VectorXd ld0(static_cast<Eigen::Index>(n));
+  for (std::size_t k = 0; k < n; ++k)
+    ld0(static_cast<Eigen::Index>(k)) =
+        -180.0 + 360.0 * static_cast<double>(k + 1) / static_cast<double>(n);
+  const Eigen::VectorXd ld =
+      ctl.vector("l_d_deg", ld0, static_cast<Eigen::Index>(n), in_range(-180.0, 180.0));
+  for (std::size_t k = 0; k < n; ++k) {
+    p.mu_d.push_back(mu(static_cast<Eigen::Index>(k)) * kDeg);
+    p.l_d.push_back(ld(static_cast<Eigen::Index>(k)) * kDeg);
+  }
+  Section t = ctl.child("transport");
+  p.transport = t.boolean("enabled", false);
+  p.load_target = t.vec3("target", Eigen::Vector3d::Zero());
+  p.K_l = t.number("K_l", p.K_l, positive());
+  p.transport_start = t.number("start", p.transport_start, non_negative());
+  p.transport_speed_max = t.number("speed_max", p.transport_speed_max, positive());
+  p.transport_accel_max = t.number("accel_max", p.transport_accel_max, positive());
+  t.finish();
+}
+
 void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   MultibodySimModel& w = sc.multibody;
   read_rates(root, {w.rates, w.integrator, w.rk45}, sc.seed, seed_override);
@@ -398,13 +438,16 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   read_wind(root.child("wind"), w.wind);
   read_sensors_and_log(root, w.rates);
   Section ctl = root.child("controller");
-  const std::string type = ctl.choice("type", "none", {"none", "cancel_constraint", "passivity"});
+  const std::string type =
+      ctl.choice("type", "none", {"none", "cancel_constraint", "passivity", "kinematic"});
   w.controller = type == "none"                ? MbControllerKind::kNone
                  : type == "cancel_constraint" ? MbControllerKind::kCancelConstraint
-                                               : MbControllerKind::kPassivity;
+                 : type == "passivity"         ? MbControllerKind::kPassivity
+                                               : MbControllerKind::kKinematic;
   w.rates.control_period = ctl.number("period", 0.01, positive());
   check_period(ctl, "period", w.rates.control_period, w.rates.dt);
   if (w.controller == MbControllerKind::kPassivity) read_passivity(ctl, w);
+  if (w.controller == MbControllerKind::kKinematic) read_kinematic(ctl, w);
   ctl.finish();
   read_log(root, w.rates);
 }

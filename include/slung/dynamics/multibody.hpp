@@ -73,6 +73,7 @@ struct CableInfo {
   double length = 0.0;                              // |L| (m)
   double rate = 0.0;                                // d|L|/dt (m/s)
   double tension = 0.0;                             // N, >= 0
+  double impulse = 0.0;                             // N s of the last snap (mb_resolve_taut), >= 0
   bool active = false;                              // rigid cable taut and in the constraint set
 };
 

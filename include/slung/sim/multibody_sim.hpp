@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "slung/control/kinematic.hpp"
 #include "slung/control/passivity.hpp"
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
@@ -31,6 +32,7 @@ enum class MbControllerKind {
   kNone,              // each multirotor applies its scripted force (constant + sine)
   kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
   kPassivity,         // Chapter 7 formation control, Design 1 or 2 (passivity.design)
+  kKinematic,         // Chapter 5 distributed kinematic control from wire angles and tension
 };
 
 struct MbInitialBody {
@@ -51,6 +53,7 @@ struct MultibodySimModel {
   std::vector<MbInitialBody> initial;  // per body; velocities projected onto taut cables
   std::vector<bool> initially_slack;   // per cable
   PassivityParams passivity;           // for kPassivity; graph vertices are uav indices
+  KinematicParams kinematic;           // for kKinematic; vehicle k hangs on cable k
 };
 
 struct MultibodySimState {
@@ -62,6 +65,8 @@ struct MultibodySimState {
   std::vector<AutopilotSetpoint> setpoint;
   std::vector<Vec3> F_cmd;
   std::vector<Vec3> cable_force_meas;  // load-cell reading at each multirotor (N, {n})
+  std::vector<Vec3> cable_force_int;   // its integral since the last sample (N s)
+  double cable_int_time = 0.0;         // s integrated
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
   long snaps = 0;  // cables that snapped taut
@@ -69,6 +74,9 @@ struct MultibodySimState {
   std::vector<PassivityVehicleState> pv;
   MissionState mission;
   std::vector<Vec3> z, z_dot, z_d;
+  // Chapter 5 controllers: per-vehicle states and the IMU acceleration samples.
+  std::vector<KinematicVehicleState> kv;
+  std::vector<Vec3> acc_meas;
 };
 
 class MultibodySim {
@@ -94,6 +102,8 @@ class MultibodySim {
 
  private:
   void sense_and_control();
+  // Cable force on multirotor u: scale_tension x tensions + scale_impulse x snap impulses.
+  void cable_force_now(int u, double scale_tension, double scale_impulse, Vec3& f) const;
   MultibodySimModel model_;
   SchedulerDividers div_;
   MultibodySimState state_;

@@ -1,0 +1,252 @@
+#include "report/report.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+namespace slung::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Bad input (exit code 2), as opposed to a failure to write the output (1).
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read {}", p.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string_view next_line(std::string_view text, std::size_t& pos) {
+  const std::size_t end = text.find('\n', pos);
+  std::string_view line =
+      text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+  pos = end == std::string_view::npos ? text.size() : end + 1;
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return line;
+}
+
+// log.csv, column-major, keeping every stride-th row and the last one.
+struct Log {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> data;
+  std::size_t rows_total = 0;
+  std::size_t stride = 1;
+};
+
+Log read_log(const fs::path& file, std::size_t max_rows) {
+  const std::string text = read_text(file);
+  const std::string_view all(text);
+  std::size_t pos = 0;
+  Log log;
+  const std::string_view header = next_line(all, pos);
+  std::size_t start = 0;
+  while (start <= header.size()) {
+    const std::size_t comma = std::min(header.find(',', start), header.size());
+    log.columns.emplace_back(header.substr(start, comma - start));
+    start = comma + 1;
+  }
+  if (log.columns.empty() || log.columns.front() != "t")
+    throw InputError(fmt::format("{}: the first column must be t", file.string()));
+
+  std::vector<std::size_t> line_starts;
+  while (pos < all.size()) {
+    const std::size_t at = pos;
+    if (!next_line(all, pos).empty()) line_starts.push_back(at);
+  }
+  const std::size_t n = line_starts.size();
+  log.rows_total = n;
+  if (n > max_rows && max_rows >= 2) log.stride = (n - 1 + max_rows - 2) / (max_rows - 1);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n; i += log.stride) keep.push_back(i);
+  if (n > 0 && keep.back() != n - 1) keep.push_back(n - 1);
+
+  log.data.assign(log.columns.size(), {});
+  for (auto& c : log.data) c.reserve(keep.size());
+  for (const std::size_t row : keep) {
+    std::size_t p = line_starts[row];
+    const std::string_view line = next_line(all, p);
+    std::size_t col = 0, s = 0;
+    while (s <= line.size()) {
+      const std::size_t comma = std::min(line.find(',', s), line.size());
+      if (col >= log.columns.size()) break;
+      const char* b = line.data() + s;
+      const char* e = line.data() + comma;
+      double v = 0;
+      const auto [ptr, ec] = std::from_chars(b, e, v);
+      if (ec != std::errc() || ptr != e) {
+        if (ec == std::errc::result_out_of_range) {
+          v = std::strtod(std::string(b, e).c_str(), nullptr);
+        } else {
+          throw InputError(fmt::format("{} line {}: '{}' in column {} is not a number",
+                                       file.string(), row + 2, std::string_view(b, e - b),
+                                       log.columns[col]));
+        }
+      }
+      log.data[col++].push_back(v);
+      s = comma + 1;
+    }
+    if (col != log.columns.size() || s <= line.size())
+      throw InputError(fmt::format("{} line {}: {} fields, the header has {}", file.string(),
+                                   row + 2, std::count(line.begin(), line.end(), ',') + 1,
+                                   log.columns.size()));
+  }
+  return log;
+}
+
+// Compact numbers: the shortest text that round-trips as a float (about 7 digits), null for
+// NaN and infinities (JSON has neither).
+void append_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  const auto f = static_cast<float>(v);
+  if (std::isfinite(f))
+    fmt::format_to(std::back_inserter(out), "{}", f);
+  else
+    fmt::format_to(std::back_inserter(out), "{:.9g}", v);
+}
+
+std::string dump(const json& j) {
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+void append_run(std::string& out, const std::string& dir) {
+  const fs::path d(dir);
+  if (!fs::is_directory(d)) throw InputError(fmt::format("{}: not a run folder", dir));
+  for (const char* f : {"log.csv", "summary.json"}) {
+    if (!fs::is_regular_file(d / f))
+      throw InputError(fmt::format("{}: no {} (is this a slung run folder?)", dir, f));
+  }
+  json summary;
+  try {
+    summary = json::parse(read_text(d / "summary.json"));
+  } catch (const json::exception& e) {
+    throw InputError(fmt::format("{}/summary.json: {}", dir, e.what()));
+  }
+  if (!summary.is_object()) throw InputError(fmt::format("{}/summary.json: not an object", dir));
+  const Log log = read_log(d / "log.csv", kMaxRows);
+  std::string yaml;
+  if (fs::is_regular_file(d / "scenario.yaml")) yaml = read_text(d / "scenario.yaml");
+
+  out += fmt::format(R"({{"dir":{},"summary":{},"scenario_yaml":{},)", dump(dir), dump(summary),
+                     dump(yaml));
+  out += fmt::format(R"("rows_total":{},"rows":{},"stride":{},"columns":{},"data":[)",
+                     log.rows_total, log.data.empty() ? 0 : log.data[0].size(), log.stride,
+                     dump(log.columns));
+  for (std::size_t c = 0; c < log.data.size(); ++c) {
+    out += c ? ",[" : "[";
+    for (std::size_t i = 0; i < log.data[c].size(); ++i) {
+      if (i) out += ',';
+      append_number(out, log.data[c][i]);
+    }
+    out += ']';
+  }
+  out += "]}";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+std::string template_path() {
+  if (const char* env = std::getenv("SLUNG_REPORT_TEMPLATE"); env && *env) return env;
+#ifdef SLUNG_REPORT_TEMPLATE
+  return SLUNG_REPORT_TEMPLATE;
+#else
+  return {};
+#endif
+}
+
+int write_report(const std::vector<std::string>& run_dirs, const std::string& out_file,
+                 std::string& error) {
+  std::string html;
+  try {
+    if (run_dirs.empty()) throw InputError("no run folders given");
+    const std::string tpl = template_path();
+    if (tpl.empty())
+      throw InputError("no report template configured (set SLUNG_REPORT_TEMPLATE)");
+    if (!fs::is_regular_file(tpl))
+      throw InputError(fmt::format(
+          "report template {} not found: build it with scripts/web.sh (or point "
+          "SLUNG_REPORT_TEMPLATE at one)",
+          tpl));
+    const std::string templ = read_text(tpl);
+    const std::size_t at = templ.find(kDataPlaceholder);
+    if (at == std::string::npos)
+      throw InputError(fmt::format("{}: no data placeholder; rebuild it with scripts/web.sh", tpl));
+
+    std::string data = fmt::format(
+        R"({{"format":1,"generator":"slung report","created_utc":"{}","max_rows":{},"runs":[)",
+        utc_now(), kMaxRows);
+    for (std::size_t i = 0; i < run_dirs.size(); ++i) {
+      if (i) data += ',';
+      append_run(data, run_dirs[i]);
+    }
+    data += "]}";
+
+    // '<' only occurs inside JSON strings; escaping it keeps "</script>" out of the page.
+    html.reserve(templ.size() + data.size() + data.size() / 64);
+    html.append(templ, 0, at);
+    for (const char ch : data) {
+      if (ch == '<')
+        html += "\\u003c";
+      else
+        html += ch;
+    }
+    html.append(templ, at + std::string_view(kDataPlaceholder).size());
+  } catch (const InputError& e) {
+    error = e.what();
+    return 2;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return 2;
+  }
+
+  const fs::path out(out_file);
+  const fs::path tmp = out.string() + ".tmp";
+  try {
+    if (out.has_parent_path()) fs::create_directories(out.parent_path());
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+      f.write(html.data(), static_cast<std::streamsize>(html.size()));
+      f.close();
+      if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+    }
+    fs::rename(tmp, out);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    error = e.what();
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace slung::report
