@@ -52,8 +52,18 @@ target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_jso
                       PRIVATE slung_warnings)
 target_compile_definitions(slung_io PUBLIC SLUNG_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
+# Offline HTML report (slung report): run data injected into the viewer that scripts/web.sh
+# bundles from web/ into one HTML file.
+set(SLUNG_REPORT_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/web/dist/report-template.html" CACHE
+    FILEPATH "Report viewer template (built by scripts/web.sh)")
+add_library(slung_report STATIC src/report/report.cpp)
+target_include_directories(slung_report PUBLIC src)
+target_link_libraries(slung_report PUBLIC nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE slung_warnings)
+target_compile_definitions(slung_report PRIVATE SLUNG_REPORT_TEMPLATE="${SLUNG_REPORT_TEMPLATE}")
+
 add_executable(slung apps/slung/main.cpp)
-target_link_libraries(slung PRIVATE slung_io CLI11::CLI11 slung_warnings)
+target_link_libraries(slung PRIVATE slung_io slung_report CLI11::CLI11 slung_warnings)
 set_target_properties(slung PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(SLUNG_BUILD_TESTS)

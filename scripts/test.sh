@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+bash scripts/web.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${SLUNG_CMAKE_FLAGS:-} > /dev/null
 cmake --build build -j "$(nproc)"
 ctest --test-dir build --output-on-failure -j "$(nproc)"

@@ -24,3 +24,15 @@ add_test(NAME cli_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:slung>
                  ${CMAKE_SOURCE_DIR}/scenarios ${SLUNG_CHECK_RUN} ${CMAKE_BINARY_DIR}/cli_tmp)
 set_tests_properties(cli_end_to_end PROPERTIES SKIP_RETURN_CODE 77)
+
+# The offline HTML report in headless Chromium: generates reports from real runs, checks the 3D
+# view, the plots, scrubbing and a two-run overlay (tests/browser; needs scripts/web.sh).
+find_program(SLUNG_NODE node)
+if(SLUNG_NODE)
+  add_test(NAME report_browser
+           COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
+                   $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
+  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+else()
+  message(STATUS "node not found: the report_browser test is not registered (scripts/web.sh)")
+endif()

@@ -1,4 +1,4 @@
-// slung command line: run, validate and list scenarios.
+// slung command line: run, validate and list scenarios, and report on run folders.
 // Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
 #include <fmt/format.h>
 
@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "io/run.hpp"
+#include "report/report.hpp"
 #include "scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -31,20 +32,34 @@ double duration_of(const slung::scenario::Scenario& sc) {
   return sc.family == "multibody" ? sc.multibody.rates.duration : sc.single_lift.rates.duration;
 }
 
+// One HTML file from run folders; default DIR/report.html for one, ./report.html for several.
+int cmd_report(const std::vector<std::string>& dirs, std::string out) {
+  if (out.empty())
+    out = dirs.size() == 1 ? (fs::path(dirs[0]) / "report.html").string() : "report.html";
+  std::string error;
+  if (const int rc = slung::report::write_report(dirs, out, error); rc != 0) {
+    fmt::print(stderr, "slung: report: {}\n", error);
+    return rc;
+  }
+  fmt::print("wrote {} ({} run{})\n", out, dirs.size(), dirs.size() == 1 ? "" : "s");
+  return 0;
+}
+
 int cmd_run(const std::string& file, std::string out, long long seed,
-            const std::vector<std::string>& sets) {
+            const std::vector<std::string>& sets, bool report) {
   const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets, seed);
   if (out.empty()) out = (fs::path("runs") / sc.name).string();
   const auto res = slung::io::run_scenario(sc, {out, true});
   if (!res.ok) {
     fmt::print(stderr, "slung: run failed: {}\n(partial output in {})\n", res.error, out);
+    if (report) cmd_report({out}, "");
     return 1;
   }
   fmt::print(
       "wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
       "{:.2f} s\n",
       out, res.physics_steps, duration_of(sc), res.wall_time_s);
-  return 0;
+  return report ? cmd_report({out}, "") : 0;
 }
 
 int cmd_list() {
@@ -80,12 +95,24 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "Random seed (overrides sim.seed)")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--set", sets, "Override a scenario key: --set uav.mass=2.2 (repeatable)");
+  bool with_report = false;
+  run->add_flag("--report", with_report, "Also write OUT/report.html (see 'slung report')");
 
   CLI::App* val = app.add_subcommand("validate", "Check a scenario file without running it");
   val->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
   val->add_option("--set", sets, "Override a scenario key (repeatable)");
 
   app.add_subcommand("list", "List the bundled scenarios with a one-line description");
+
+  std::vector<std::string> report_dirs;
+  std::string report_out;
+  CLI::App* rep = app.add_subcommand(
+      "report", "Write one offline HTML file (3D replay, plots, metrics) from run folders");
+  rep->add_option("DIR", report_dirs, "Run folders; several are overlaid for comparison")
+      ->required();
+  rep->add_option(
+      "--out", report_out,
+      "Output file (default DIR/report.html for one folder, ./report.html for several)");
 
   try {
     app.parse(argc, argv);
@@ -94,7 +121,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (run->parsed()) return cmd_run(file, out, seed, sets);
+    if (run->parsed()) return cmd_run(file, out, seed, sets, with_report);
+    if (rep->parsed()) return cmd_report(report_dirs, report_out);
     if (val->parsed()) {
       const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
       fmt::print("{}: ok ({}, {}, {} s)\n", sc.file, sc.name, sc.family, duration_of(sc));

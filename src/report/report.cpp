@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -22,9 +23,7 @@ using nlohmann::json;
 namespace {
 
 // Bad input (exit code 2), as opposed to a failure to write the output (1).
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using InputError = std::runtime_error;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -95,9 +94,9 @@ Log read_log(const fs::path& file, std::size_t max_rows) {
         if (ec == std::errc::result_out_of_range) {
           v = std::strtod(std::string(b, e).c_str(), nullptr);
         } else {
-          throw InputError(fmt::format("{} line {}: '{}' in column {} is not a number",
-                                       file.string(), row + 2, std::string_view(b, e - b),
-                                       log.columns[col]));
+          throw InputError(
+              fmt::format("{} line {}: '{}' in column {} is not a number", file.string(), row + 2,
+                          std::string_view(b, static_cast<std::size_t>(e - b)), log.columns[col]));
         }
       }
       log.data[col++].push_back(v);
@@ -111,18 +110,30 @@ Log read_log(const fs::path& file, std::size_t max_rows) {
   return log;
 }
 
-// Compact numbers: the shortest text that round-trips as a float (about 7 digits), null for
-// NaN and infinities (JSON has neither).
-void append_number(std::string& out, double v) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
+// One column, compactly: {"e":E,"d":[...]} where value i = (d[0] + ... + d[i]) * 10^E and
+// null marks NaN or infinity. 10^E is at most rel times the column's largest magnitude, so the
+// rounding error is below rel relative to that magnitude; smooth signals give short deltas.
+void append_column(std::string& out, const std::vector<double>& v, double rel) {
+  double big = 0;
+  for (const double x : v)
+    if (std::isfinite(x)) big = std::max(big, std::abs(x));
+  // Clamped as a double: log10 of an underflowed product is -inf.
+  const int e =
+      big > 0 ? static_cast<int>(std::clamp(std::floor(std::log10(big * rel)), -300.0, 300.0)) : 0;
+  const double scale = std::pow(10.0, -e);
+  fmt::format_to(std::back_inserter(out), R"({{"e":{},"d":[)", e);
+  long long prev = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out += ',';
+    if (!std::isfinite(v[i])) {
+      out += "null";
+      continue;
+    }
+    const long long q = std::llround(v[i] * scale);
+    fmt::format_to(std::back_inserter(out), "{}", q - prev);
+    prev = q;
   }
-  const auto f = static_cast<float>(v);
-  if (std::isfinite(f))
-    fmt::format_to(std::back_inserter(out), "{}", f);
-  else
-    fmt::format_to(std::back_inserter(out), "{:.9g}", v);
+  out += "]}";
 }
 
 std::string dump(const json& j) {
@@ -149,16 +160,13 @@ void append_run(std::string& out, const std::string& dir) {
 
   out += fmt::format(R"({{"dir":{},"summary":{},"scenario_yaml":{},)", dump(dir), dump(summary),
                      dump(yaml));
-  out += fmt::format(R"("rows_total":{},"rows":{},"stride":{},"columns":{},"data":[)",
-                     log.rows_total, log.data.empty() ? 0 : log.data[0].size(), log.stride,
-                     dump(log.columns));
+  out +=
+      fmt::format(R"("rows_total":{},"rows":{},"stride":{},"columns":{},"data":[)", log.rows_total,
+                  log.data.empty() ? 0 : log.data[0].size(), log.stride, dump(log.columns));
   for (std::size_t c = 0; c < log.data.size(); ++c) {
-    out += c ? ",[" : "[";
-    for (std::size_t i = 0; i < log.data[c].size(); ++i) {
-      if (i) out += ',';
-      append_number(out, log.data[c][i]);
-    }
-    out += ']';
+    if (c) out += ',';
+    // Time keeps more digits: runs are aligned on it and steps must stay distinct.
+    append_column(out, log.data[c], c == 0 ? kTimeResolution : kResolution);
   }
   out += "]}";
 }
@@ -189,21 +197,21 @@ int write_report(const std::vector<std::string>& run_dirs, const std::string& ou
   try {
     if (run_dirs.empty()) throw InputError("no run folders given");
     const std::string tpl = template_path();
-    if (tpl.empty())
-      throw InputError("no report template configured (set SLUNG_REPORT_TEMPLATE)");
+    if (tpl.empty()) throw InputError("no report template configured (set SLUNG_REPORT_TEMPLATE)");
     if (!fs::is_regular_file(tpl))
-      throw InputError(fmt::format(
-          "report template {} not found: build it with scripts/web.sh (or point "
-          "SLUNG_REPORT_TEMPLATE at one)",
-          tpl));
+      throw InputError(
+          fmt::format("report template {} not found: build it with scripts/web.sh (or point "
+                      "SLUNG_REPORT_TEMPLATE at one)",
+                      tpl));
     const std::string templ = read_text(tpl);
     const std::size_t at = templ.find(kDataPlaceholder);
     if (at == std::string::npos)
       throw InputError(fmt::format("{}: no data placeholder; rebuild it with scripts/web.sh", tpl));
 
-    std::string data = fmt::format(
-        R"({{"format":1,"generator":"slung report","created_utc":"{}","max_rows":{},"runs":[)",
-        utc_now(), kMaxRows);
+    std::string data =
+        fmt::format(R"({{"format":1,"generator":"slung report","created_utc":"{}","max_rows":{},)"
+                    R"("resolution":{},"runs":[)",
+                    utc_now(), kMaxRows, kResolution);
     for (std::size_t i = 0; i < run_dirs.size(); ++i) {
       if (i) data += ',';
       append_run(data, run_dirs[i]);
@@ -220,9 +228,6 @@ int write_report(const std::vector<std::string>& run_dirs, const std::string& ou
         html += ch;
     }
     html.append(templ, at + std::string_view(kDataPlaceholder).size());
-  } catch (const InputError& e) {
-    error = e.what();
-    return 2;
   } catch (const std::exception& e) {
     error = e.what();
     return 2;

@@ -13,6 +13,10 @@ namespace slung::report {
 // Rows per run kept for the plots and the replay; longer logs keep every k-th row and the last.
 inline constexpr std::size_t kMaxRows = 5000;
 
+// Embedded values are rounded to this fraction of each column's largest magnitude (time: finer).
+inline constexpr double kResolution = 1e-6;
+inline constexpr double kTimeResolution = 1e-10;
+
 inline constexpr const char* kDataPlaceholder = "/*__SLUNG_DATA__*/null";
 
 // The template: $SLUNG_REPORT_TEMPLATE if set, else the compiled-in SLUNG_REPORT_TEMPLATE

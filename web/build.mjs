@@ -1,0 +1,42 @@
+// Bundles the viewer into one self-contained HTML file: dist/report-template.html.
+// The report writer replaces the data placeholder with the runs' JSON.
+import * as esbuild from 'esbuild';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const PLACEHOLDER = '/*__SLUNG_DATA__*/null';
+
+const result = await esbuild.build({
+  entryPoints: [path.join(here, 'src/main.js')],
+  bundle: true,
+  minify: true,
+  format: 'iife',
+  target: ['es2020'],
+  outdir: path.join(here, 'dist/assets'),
+  write: false,
+  legalComments: 'none',
+  logLevel: 'warning',
+});
+const js = result.outputFiles.find((f) => f.path.endsWith('.js')).text;
+const css = result.outputFiles.find((f) => f.path.endsWith('.css')).text;
+
+// Inline code must not close its <script>/<style> element early.
+const safeJs = js.replace(/<\/(script)/gi, '<\\/$1').replace(/<!--/g, '<\\!--');
+const safeCss = css.replace(/<\/(style)/gi, '<\\/$1');
+
+const template = fs.readFileSync(path.join(here, 'src/template.html'), 'utf8');
+const html = template
+  .replace('/*SLUNG_CSS*/', () => safeCss)
+  .replace('/*SLUNG_JS*/', () => safeJs);
+const count = html.split(PLACEHOLDER).length - 1;
+if (count !== 1) throw new Error(`expected the data placeholder once, found it ${count} times`);
+if (/<script[^>]+src=|<link[^>]+href=/i.test(html)) throw new Error('template loads a resource');
+
+fs.mkdirSync(path.join(here, 'dist'), { recursive: true });
+const out = path.join(here, 'dist/report-template.html');
+fs.writeFileSync(`${out}.tmp`, html);
+fs.renameSync(`${out}.tmp`, out);
+const kib = (html.length / 1024).toFixed(0);
+console.log(`web: wrote ${path.relative(process.cwd(), out)} (${kib} KiB)`);
