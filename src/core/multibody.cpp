@@ -188,6 +188,53 @@ void solve_k(MbWorkspace& ws) {
   ws.lambda = ws.cod.solve(ws.rhs);
 }
 
+// Rows of the cables in `use` at the current kinematics (unit vector from end b to end a);
+// other rows zero.
+void set_rows(const MultibodyModel& m, MbWorkspace& ws, const ActiveSet& use) {
+  for (std::size_t k = 0; k < ws.rigid.size(); ++k) {
+    const int i = ws.rigid[k];
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    ws.ja.row(r).setZero();
+    ws.jb.row(r).setZero();
+    const CableInfo& ci = ws.cable[i];
+    if (!use[i] || ci.length <= 0.0) continue;
+    const CableSpec& c = m.cables[i];
+    const Vec3 u = (ci.end_a - ci.end_b) / ci.length;
+    ws.ja.row(r) = row_on(m, ws, c.body_a, c.r_a, u, 1.0).transpose();
+    ws.jb.row(r) = row_on(m, ws, c.body_b, c.r_b, u, -1.0).transpose();
+  }
+}
+
+// v += M^-1 A^T lambda over the rows in `use`.
+void add_rows(const MultibodyModel& m, const MbWorkspace& ws, const ActiveSet& use, MbVector& v) {
+  for (std::size_t k = 0; k < ws.rigid.size(); ++k) {
+    const int i = ws.rigid[k];
+    if (!use[i]) continue;
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    const CableSpec& c = m.cables[i];
+    add_on(m, ws.ja.row(r).transpose(), ws.lambda(r), v, ws.minv, c.body_a);
+    add_on(m, ws.jb.row(r).transpose(), ws.lambda(r), v, ws.minv, c.body_b);
+  }
+}
+
+// Generalized velocities nu from the state vector.
+void gather_velocities(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x) {
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    const int o = m.v_off[b], xo = m.x_off[b];
+    ws.nu.segment<3>(o) = x.segment<3>(xo + 3);
+    if (m.bodies[b].kind == BodyKind::kRigid) ws.nu.segment<3>(o + 3) = x.segment<3>(xo + 10);
+  }
+}
+
+// Velocities back into the state vector.
+void scatter_velocities(const MultibodyModel& m, const MbWorkspace& ws, MbVector& x) {
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    const int o = m.v_off[b], xo = m.x_off[b];
+    x.segment<3>(xo + 3) = ws.nu.segment<3>(o);
+    if (m.bodies[b].kind == BodyKind::kRigid) x.segment<3>(xo + 10) = ws.nu.segment<3>(o + 3);
+  }
+}
+
 }  // namespace
 
 void mb_derivative(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x,
@@ -289,14 +336,9 @@ void mb_derivative(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x,
       ws.rhs(worst) = 0.0;
       ws.cable[ws.rigid[worst]].active = false;
     }
-    for (int k = 0; k < p; ++k) {
-      const int i = ws.rigid[k];
-      if (!active[i]) continue;
-      const CableSpec& c = m.cables[i];
-      add_on(m, ws.ja.row(k).transpose(), ws.lambda(k), ws.acc, ws.minv, c.body_a);
-      add_on(m, ws.jb.row(k).transpose(), ws.lambda(k), ws.acc, ws.minv, c.body_b);
-      ws.cable[i].tension = std::max(0.0, -ws.lambda(k));
-    }
+    add_rows(m, ws, active, ws.acc);
+    for (int k = 0; k < p; ++k)
+      if (active[ws.rigid[k]]) ws.cable[ws.rigid[k]].tension = std::max(0.0, -ws.lambda(k));
   }
   // State derivative.
   for (std::size_t b = 0; b < nb; ++b) {
@@ -317,49 +359,46 @@ ActiveSet mb_initial_active(const MultibodyModel& m, const std::vector<bool>& sl
   return a;
 }
 
+namespace {
+
+// rhs_k = target_k - A_k nu for the rows in `use` (0 elsewhere).
+void velocity_residual(const MultibodyModel& m, MbWorkspace& ws, const ActiveSet& use,
+                       const Eigen::VectorXd& target) {
+  for (std::size_t k = 0; k < ws.rigid.size(); ++k) {
+    const int i = ws.rigid[k];
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    const CableSpec& c = m.cables[i];
+    ws.rhs(r) = use[i] ? target(r) - dot_on(m, ws.ja.row(r).transpose(), ws.nu, c.body_a) -
+                             dot_on(m, ws.jb.row(r).transpose(), ws.nu, c.body_b)
+                       : 0.0;
+  }
+}
+
+}  // namespace
+
 int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, ActiveSet& active) {
   mb_kinematics(m, ws, x);
   for (CableInfo& ci : ws.cable) ci.impulse = 0.0;
   const int p = static_cast<int>(ws.rigid.size());
   // Newly taut: slack rigid cables now at or beyond their length and still separating.
-  int snapped = 0;
-  for (int k = 0; k < p; ++k) {
-    const int i = ws.rigid[k];
-    if (!active[i] && ws.cable[i].length >= m.cables[i].length && ws.cable[i].rate > 0) ++snapped;
-  }
-  if (snapped == 0) return 0;
   ActiveSet& use = ws.use;
   std::copy(active.begin(), active.end(), use.begin());
   Eigen::VectorXd& target = ws.target;
-  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
-    const int o = m.v_off[b], xo = m.x_off[b];
-    ws.nu.segment<3>(o) = x.segment<3>(xo + 3);
-    if (m.bodies[b].kind == BodyKind::kRigid) ws.nu.segment<3>(o + 3) = x.segment<3>(xo + 10);
-  }
+  int snapped = 0;
   for (int k = 0; k < p; ++k) {
     const int i = ws.rigid[k];
     const CableInfo& ci = ws.cable[i];
     const bool fresh = !active[i] && ci.length >= m.cables[i].length && ci.rate > 0;
-    if (fresh) use[i] = 1;
+    if (fresh) use[i] = 1, ++snapped;
     // Restitution law on the along-cable rate: after = -e before; taut cables stay rigid.
     target(k) = fresh ? -m.cables[i].restitution * ci.rate : 0.0;
-    ws.ja.row(k).setZero();
-    ws.jb.row(k).setZero();
-    if (!use[i]) continue;
-    const CableSpec& c = m.cables[i];
-    const Vec3 u = (ci.end_a - ci.end_b) / ci.length;
-    ws.ja.row(k) = row_on(m, ws, c.body_a, c.r_a, u, 1.0).transpose();
-    ws.jb.row(k) = row_on(m, ws, c.body_b, c.r_b, u, -1.0).transpose();
   }
+  if (snapped == 0) return 0;
+  gather_velocities(m, ws, x);
+  set_rows(m, ws, use);
   // Impulses mu with (A M^-1 A^T) mu = target - A nu; a pushing impulse (mu > 0) is dropped.
   for (int iter = 0; iter <= p; ++iter) {
-    for (int k = 0; k < p; ++k) {
-      const int i = ws.rigid[k];
-      const CableSpec& c = m.cables[i];
-      ws.rhs(k) = use[i] ? target(k) - dot_on(m, ws.ja.row(k).transpose(), ws.nu, c.body_a) -
-                               dot_on(m, ws.jb.row(k).transpose(), ws.nu, c.body_b)
-                         : 0.0;
-    }
+    velocity_residual(m, ws, use, target);
     assemble_k(m, ws, use);
     solve_k(ws);
     int worst = -1;
@@ -371,14 +410,9 @@ int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, Activ
     ws.ja.row(worst).setZero();
     ws.jb.row(worst).setZero();
   }
-  for (int k = 0; k < p; ++k) {
-    const int i = ws.rigid[k];
-    if (!use[i]) continue;
-    const CableSpec& c = m.cables[i];
-    add_on(m, ws.ja.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_a);
-    add_on(m, ws.jb.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_b);
-    ws.cable[i].impulse = std::max(0.0, -ws.lambda(k));
-  }
+  add_rows(m, ws, use, ws.nu);
+  for (int k = 0; k < p; ++k)
+    if (use[ws.rigid[k]]) ws.cable[ws.rigid[k]].impulse = std::max(0.0, -ws.lambda(k));
   // Position projection onto |L_i| = d_i (one Gauss-Newton step, mass weighted).
   for (int k = 0; k < p; ++k) {
     const int i = ws.rigid[k];
@@ -387,67 +421,34 @@ int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, Activ
   assemble_k(m, ws, use);
   solve_k(ws);
   ws.acc.setZero();
-  for (int k = 0; k < p; ++k) {
-    const int i = ws.rigid[k];
-    if (!use[i]) continue;
-    const CableSpec& c = m.cables[i];
-    add_on(m, ws.ja.row(k).transpose(), ws.lambda(k), ws.acc, ws.minv, c.body_a);
-    add_on(m, ws.jb.row(k).transpose(), ws.lambda(k), ws.acc, ws.minv, c.body_b);
-  }
+  add_rows(m, ws, use, ws.acc);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     const int o = m.v_off[b], xo = m.x_off[b];
     x.segment<3>(xo) += ws.acc.segment<3>(o);
-    x.segment<3>(xo + 3) = ws.nu.segment<3>(o);
     if (m.bodies[b].kind == BodyKind::kRigid) {
-      const Quat q = mb_attitude(m, x, static_cast<int>(b));
-      const Quat q1 = quat_integrate(q, ws.acc.segment<3>(o + 3), 1.0);
+      const Quat q1 =
+          quat_integrate(mb_attitude(m, x, static_cast<int>(b)), ws.acc.segment<3>(o + 3), 1.0);
       x.segment<4>(xo + 6) << q1.w(), q1.x(), q1.y(), q1.z();
-      x.segment<3>(xo + 10) = ws.nu.segment<3>(o + 3);
     }
   }
-  for (std::size_t i = 0; i < active.size(); ++i) active[i] = use[i];
+  scatter_velocities(m, ws, x);
+  std::copy(use.begin(), use.end(), active.begin());
   return snapped;
 }
 
 void mb_project_velocities(const MultibodyModel& m, MbWorkspace& ws, MbVector& x,
                            const ActiveSet& active) {
   mb_kinematics(m, ws, x);
-  const int p = static_cast<int>(ws.rigid.size());
-  if (p == 0) return;
-  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
-    const int o = m.v_off[b], xo = m.x_off[b];
-    ws.nu.segment<3>(o) = x.segment<3>(xo + 3);
-    if (m.bodies[b].kind == BodyKind::kRigid) ws.nu.segment<3>(o + 3) = x.segment<3>(xo + 10);
-  }
+  if (ws.rigid.empty()) return;
+  gather_velocities(m, ws, x);
   // nu <- nu - M^-1 A^T (A M^-1 A^T)^+ A nu over the taut cables.
-  for (int k = 0; k < p; ++k) {
-    const int i = ws.rigid[k];
-    ws.ja.row(k).setZero();
-    ws.jb.row(k).setZero();
-    ws.rhs(k) = 0.0;
-    if (!active[i] || ws.cable[i].length <= 0) continue;
-    const CableSpec& c = m.cables[i];
-    const Vec3 u = (ws.cable[i].end_a - ws.cable[i].end_b) / ws.cable[i].length;
-    const Vec6 ja = row_on(m, ws, c.body_a, c.r_a, u, 1.0),
-               jb = row_on(m, ws, c.body_b, c.r_b, u, -1.0);
-    ws.ja.row(k) = ja.transpose();
-    ws.jb.row(k) = jb.transpose();
-    ws.rhs(k) = -dot_on(m, ja, ws.nu, c.body_a) - dot_on(m, jb, ws.nu, c.body_b);
-  }
+  set_rows(m, ws, active);
+  ws.target.setZero();
+  velocity_residual(m, ws, active, ws.target);
   assemble_k(m, ws, active);
   solve_k(ws);
-  for (int k = 0; k < p; ++k) {
-    const int i = ws.rigid[k];
-    if (!active[i]) continue;
-    const CableSpec& c = m.cables[i];
-    add_on(m, ws.ja.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_a);
-    add_on(m, ws.jb.row(k).transpose(), ws.lambda(k), ws.nu, ws.minv, c.body_b);
-  }
-  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
-    const int o = m.v_off[b], xo = m.x_off[b];
-    x.segment<3>(xo + 3) = ws.nu.segment<3>(o);
-    if (m.bodies[b].kind == BodyKind::kRigid) x.segment<3>(xo + 10) = ws.nu.segment<3>(o + 3);
-  }
+  add_rows(m, ws, active, ws.nu);
+  scatter_velocities(m, ws, x);
 }
 
 double mb_energy(const MultibodyModel& m, const MbVector& x) {

@@ -102,6 +102,10 @@ struct EventLog {
   }
 };
 
+nlohmann::json rk45_json(const Rk45Stats& st) {
+  return {{"accepted", st.accepted}, {"rejected", st.rejected}, {"forced", st.forced}};
+}
+
 // The common loop: log at log ticks, step, stop at the end or at the first failure.
 template <class Sim>
 void run_loop(Sim& sim, const std::vector<std::string>& names, AtomicFile& log, Series& series,
@@ -185,10 +189,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
           {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
     }
     j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
-    if (m.integrator == IntegratorKind::kRk45)
-      j["rk45"] = {{"accepted", sim.state().rk45_stats.accepted},
-                   {"rejected", sim.state().rk45_stats.rejected},
-                   {"forced", sim.state().rk45_stats.forced}};
+    if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
     log.commit();
     res.ok = res.error.empty();
     if (res.ok) res.metrics = multibody_metrics(series, m);
@@ -202,10 +203,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
                    {"load", {{"mass_kg", m.plant.m_L}, {"kind", "point_mass"}}}};
     j["cables"] = {
         {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
-    if (m.integrator == IntegratorKind::kRk45)
-      j["rk45"] = {{"accepted", sim.state().rk45_stats.accepted},
-                   {"rejected", sim.state().rk45_stats.rejected},
-                   {"forced", sim.state().rk45_stats.forced}};
+    if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
     log.commit();
     res.ok = res.error.empty();
     if (res.ok) {
