@@ -119,6 +119,23 @@ const SPECS = {
       return out;
     },
   },
+  formation_angles: {
+    title: 'Formation angles mu, l (Ch. 5)', ylabel: 'angle (deg)',
+    build: (run) => {
+      const out = [];
+      let k = 0;
+      for (const e of indexed(run, /^uav\d+$/)) {
+        for (const a of ['mu', 'l']) {
+          const c = `${e}.ctrl.${a}`;
+          if (run.has(c)) {
+            out.push({ label: c, y: run.col(c).map((v) => (v * 180) / Math.PI), ci: k, dashed: a === 'l' });
+          }
+        }
+        k++;
+      }
+      return out;
+    },
+  },
   link_distance: {
     title: 'Formation distances', ylabel: 'distance (m)',
     build: (run) => indexed(run, /^link\d+$/).filter((e) => run.has(`${e}.distance`))
@@ -127,7 +144,7 @@ const SPECS = {
 };
 
 const SINGLE_LIFT = ['distance', 'position', 'tracking', 'wind', 'angles', 'psd', 'tension'];
-const MULTIBODY = ['tension', 'link_error', 'estimates', 'link_distance'];
+const MULTIBODY = ['tension', 'formation_angles', 'link_error', 'estimates', 'link_distance'];
 
 export function defaultPanelIds(runs) {
   const fams = new Set(runs.map((r) => r.family));
