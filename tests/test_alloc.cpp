@@ -57,9 +57,10 @@ SingleLiftModel full_model(AutopilotMode mode, IntegratorKind integ) {
   return m;
 }
 
-void expect_no_allocation(const SingleLiftModel& m) {
-  SingleLiftSim sim(m, 3);
-  std::vector<double> row(SingleLiftSim::columns().size());
+// Steps a simulation to the end, logging as scheduled, with every allocation counted.
+template <class Sim>
+void expect_no_allocation(Sim& sim) {
+  std::vector<double> row(sim.columns().size());
   const long before = g_allocs.load();
   Eigen::internal::set_is_malloc_allowed(false);
   while (!sim.done()) {
@@ -73,10 +74,12 @@ void expect_no_allocation(const SingleLiftModel& m) {
 }  // namespace
 
 TEST(NoAllocation, ClosedLoopAttitudeRk4) {
-  expect_no_allocation(full_model(AutopilotMode::kAttitude, IntegratorKind::kRk4));
+  SingleLiftSim sim(full_model(AutopilotMode::kAttitude, IntegratorKind::kRk4), 3);
+  expect_no_allocation(sim);
 }
 TEST(NoAllocation, ClosedLoopIdealRk45) {
-  expect_no_allocation(full_model(AutopilotMode::kIdealForce, IntegratorKind::kRk45));
+  SingleLiftSim sim(full_model(AutopilotMode::kIdealForce, IntegratorKind::kRk45), 3);
+  expect_no_allocation(sim);
 }
 TEST(NoAllocation, CounterSeesAllocations) {
   const long before = g_allocs.load();
@@ -125,15 +128,7 @@ MultibodySimModel three_lift(bool rigid_load) {
 
 void expect_no_allocation_mb(const MultibodySimModel& m) {
   MultibodySim sim(m, 3);
-  std::vector<double> row(sim.columns().size());
-  const long before = g_allocs.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  while (!sim.done()) {
-    if (sim.log_due()) sim.log_row(row.data());
-    ASSERT_FALSE(sim.step().has_value());
-  }
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  expect_no_allocation(sim);
   EXPECT_GT(sim.state().snaps, 0);  // the slack cable snapped taut inside the guarded loop
 }
 
