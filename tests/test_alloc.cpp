@@ -140,3 +140,47 @@ TEST(NoAllocation, MultibodyPointLoad) {
 TEST(NoAllocation, MultibodyRigidLoad) {
   expect_no_allocation_mb(three_lift(true));
 }
+
+// Chapter 6 coordinated path following (path generator with automatic differentiation, the
+// neighbours' messages) inside the guarded loop.
+TEST(NoAllocation, MultibodyPathFollowing) {
+  MultibodySimModel w;
+  PathFollowingParams& p = w.path_following;
+  p.path.speed = {0.5, 3.0, 0.0, 5.0, 10.0, 20.0};
+  for (int k = 0; k < 3; ++k) {
+    p.path.mu.push_back(1.0);
+    p.path.l.push_back(2.0944 * k);
+    p.path.length.push_back(2.0);
+  }
+  p.graph = line_graph(3);
+  p.gamma0 = {0.3, 0.0, -0.3};
+  for (int k = 0; k < 3; ++k) {
+    MbUav u;
+    u.body = k;
+    u.params.mass = 4.0;
+    w.uavs.push_back(u);
+    w.mb.bodies.push_back({"uav", BodyKind::kRigid, u.params.mass, u.params.inertia});
+    MbInitialBody in;
+    in.p = formation_path(p.path, k, 0.0).p;
+    w.initial.push_back(in);
+    CableSpec c;
+    c.body_a = k;
+    c.body_b = 3;
+    c.length = 2.0;
+    w.mb.cables.push_back(c);
+  }
+  w.mb.bodies.push_back({"load", BodyKind::kPoint, 1.0, Eigen::Vector3d(0.02, 0.02, 0.02)});
+  MbInitialBody load;
+  load.p = formation_path(p.path, -1, 0.0).p;
+  w.initial.push_back(load);
+  w.initially_slack = {false, false, false};
+  w.load = 3;
+  w.controller = MbControllerKind::kPathFollowing;
+  w.rates.duration = 3.0;
+  w.rates.dt = 0.01;
+  w.rates.control_period = 0.01;
+  w.rates.sensor_period = 0.01;
+  MultibodySim sim(w, 3);
+  expect_no_allocation(sim);
+  EXPECT_GT(sim.state().pf[0].gamma, 1.0);  // it moved along the path
+}

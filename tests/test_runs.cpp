@@ -193,3 +193,33 @@ TEST(Ch5Runs, FormationAndTransport) {
   EXPECT_LT(t.at("load_final_error_m"), 0.1);
   EXPECT_LT(t.at("formation_error_max_transport_deg"), 2.0);
 }
+
+// Chapter 6 (Figures 6.5-6.8), complete graph and line graph 1-2-3: coordination error after
+// 5 s < 0.01 m, path-following error < 0.1 m, load speed 3 +/- 0.1 m/s and wire-tension spread
+// < 15 % in the constant-speed phase. Without the tilt of (6.54)-(6.55) the spread is larger.
+TEST(Ch6Runs, CoordinatedPathFollowing) {
+  for (const char* name : {"ch6_circle", "ch6_circle_line"}) {
+    const auto m = run(name).metrics;
+    const std::string n = name;
+    print(n + " coordination_error_max_after_5s_m", m.at("coordination_error_max_after_5s_m"));
+    print(n + " path_error_max_constant_speed_m", m.at("path_error_max_constant_speed_m"));
+    print(n + " load_speed_min_constant_speed_mps", m.at("load_speed_min_constant_speed_mps"));
+    print(n + " load_speed_max_constant_speed_mps", m.at("load_speed_max_constant_speed_mps"));
+    print(n + " tension_spread_max_constant_speed_pct",
+          m.at("tension_spread_max_constant_speed_pct"));
+    print(n + " constant_speed_phase_s", m.at("constant_speed_phase_s"));
+    EXPECT_GT(m.at("constant_speed_phase_s"), 5.0);
+    EXPECT_GT(m.at("coordination_error_max_m"), 0.9);  // the vehicles started 1 m apart in gamma
+    EXPECT_LT(m.at("coordination_error_max_after_5s_m"), 0.01);
+    EXPECT_LT(m.at("path_error_max_constant_speed_m"), 0.1);
+    EXPECT_NEAR(m.at("load_speed_min_constant_speed_mps"), 3.0, 0.1);
+    EXPECT_NEAR(m.at("load_speed_max_constant_speed_mps"), 3.0, 0.1);
+    EXPECT_LT(m.at("tension_spread_max_constant_speed_pct"), 15.0);
+  }
+  const auto flat = run("ch6_circle", {"controller.tilt=false"}, "_flat").metrics;
+  print("ch6_circle tilt=false tension_spread_max_constant_speed_pct",
+        flat.at("tension_spread_max_constant_speed_pct"));
+  const auto tilted = run("ch6_circle").metrics;
+  EXPECT_GT(flat.at("tension_spread_max_constant_speed_pct"),
+            tilted.at("tension_spread_max_constant_speed_pct"));
+}

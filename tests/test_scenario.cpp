@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "scenario/scenario.hpp"
 
@@ -221,5 +222,30 @@ TEST(Scenario, PassivityGraphMustBeConnected) {
   EXPECT_NE(e.find("key 'controller.graph.edges': the UAV graph is not connected (3 vehicles, 1 "
                    "edges)"),
             std::string::npos)
+      << e;
+}
+
+// Chapter 6: the communication graph is an adjacency list; a one-way link, a wrong count or a
+// disconnected graph is rejected with the key that is wrong.
+TEST(Scenario, PathFollowingGraphChecked) {
+  const std::string bundled = std::string(SLUNG_SCENARIO_DIR) + "/ch6_circle.yaml";
+  std::ifstream in(bundled);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(error_of(text), "");
+  const std::string adj = "adjacency: [[2, 3], [1, 3], [1, 2]]";
+  std::string e = error_of(replace(text, adj, "adjacency: [[2], [1], []]"));
+  EXPECT_NE(e.find("key 'controller.graph.adjacency': the communication graph is not connected"),
+            std::string::npos)
+      << e;
+  e = error_of(replace(text, adj, "adjacency: [[2, 3], [3], [1, 2]]"));
+  EXPECT_NE(e.find("links are bidirectional: vehicle 1 lists 2 but vehicle 2 does not list 1"),
+            std::string::npos)
+      << e;
+  e = error_of(replace(text, adj, "adjacency: [[2, 3], [1, 3]]"));
+  EXPECT_NE(e.find("must list the neighbours of each of the 3 vehicles"), std::string::npos) << e;
+  e = error_of(replace(text, adj, "adjacency: [[2, 4], [1], [1]]"));
+  EXPECT_NE(e.find("4 is not a whole number in [1, 3]"), std::string::npos) << e;
+  e = error_of(replace(text, "decel_start: 41.887902047863911", "decel_start: 10"));
+  EXPECT_NE(e.find("key 'controller.speed.decel_start': must be >= accel_end"), std::string::npos)
       << e;
 }

@@ -43,6 +43,20 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
   }
   if (model_.controller == MbControllerKind::kKinematic)
     state_.kv.assign(nu, KinematicVehicleState{});
+  if (model_.controller == MbControllerKind::kPathFollowing) {
+    neighbours_ = neighbours(model_.path_following.graph);
+    neighbours_.resize(nu);
+    state_.pf.assign(nu, PathFollowingState{});
+    state_.pf_gamma.assign(nu, 0.0);
+    state_.pf_gamma_dot.assign(nu, 0.0);
+    for (std::size_t k = 0; k < nu; ++k) {
+      const std::vector<double>& g0 = model_.path_following.gamma0;
+      state_.pf_gamma[k] = k < g0.size() ? g0[k] : 0.0;
+      state_.pf[k].gamma = state_.pf_gamma[k];
+      state_.pf_nb_gamma.emplace_back(neighbours_[k].size(), 0.0);
+      state_.pf_nb_gamma_dot.emplace_back(neighbours_[k].size(), 0.0);
+    }
+  }
   state_.acc_meas.assign(nu, Vec3::Zero());
   loads_.force.assign(m.bodies.size(), Vec3::Zero());
   loads_.torque.assign(m.bodies.size(), Vec3::Zero());
@@ -129,8 +143,18 @@ void MultibodySim::sense_and_control() {
         state_.z_dot[e] = mb_velocity(m, state_.x, h) - mb_velocity(m, state_.x, t);
       }
     }
+    if (model_.controller == MbControllerKind::kPathFollowing) {
+      // Instant links: every vehicle receives its neighbours' broadcast of this instant.
+      for (std::size_t u = 0; u < model_.uavs.size(); ++u)
+        for (std::size_t j = 0; j < neighbours_[u].size(); ++j) {
+          const auto n = static_cast<std::size_t>(neighbours_[u][j]);
+          state_.pf_nb_gamma[u][j] = state_.pf_gamma[n];
+          state_.pf_nb_gamma_dot[u][j] = state_.pf_gamma_dot[n];
+        }
+    }
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
       const MbUav& uav = model_.uavs[u];
+      double yaw_cmd = euler_zyx(mb_attitude(m, state_.x, uav.body).toRotationMatrix()).z();
       Vec3 F = uav.force + uav.force_amplitude *
                                std::sin(2.0 * 3.141592653589793 * uav.force_frequency * state_.t);
       if (model_.controller == MbControllerKind::kCancelConstraint)
@@ -156,11 +180,29 @@ void MultibodySim::sense_and_control() {
         F = passivity_update(model_.passivity, static_cast<int>(u), state_.pv[u], in, state_.z_d,
                              state_.mission, dtc);
       }
+      if (model_.controller == MbControllerKind::kPathFollowing) {
+        PathFollowingInput in;
+        in.mass = uav.params.mass;
+        in.p = mb_position(m, state_.x, uav.body);
+        in.v = mb_velocity(m, state_.x, uav.body);
+        in.psi = yaw_cmd;
+        in.f_load = state_.cable_force_meas[u];
+        in.nb_gamma = state_.pf_nb_gamma[u].data();
+        in.nb_gamma_dot = state_.pf_nb_gamma_dot[u].data();
+        in.n_nb = static_cast<int>(neighbours_[u].size());
+        F = path_following_update(model_.path_following, static_cast<int>(u), state_.pf[u], in,
+                                  dtc);
+        yaw_cmd = state_.pf[u].psi_cmd;
+      }
       state_.F_cmd[u] = F;
-      const Vec3 e = euler_zyx(mb_attitude(m, state_.x, uav.body).toRotationMatrix());
       if (uav.autopilot.mode == AutopilotMode::kAttitude)
-        state_.setpoint[u] = autopilot_setpoint(uav.autopilot, uav.params, F, e.z());
+        state_.setpoint[u] = autopilot_setpoint(uav.autopilot, uav.params, F, yaw_cmd);
     }
+    if (model_.controller == MbControllerKind::kPathFollowing)
+      for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
+        state_.pf_gamma[u] = state_.pf[u].gamma;
+        state_.pf_gamma_dot[u] = state_.pf[u].gamma_dot;
+      }
     if (model_.controller == MbControllerKind::kPassivity)
       mission_advance(model_.passivity.mission, state_.mission, state_.t, dtc);
   }
@@ -254,6 +296,18 @@ std::vector<std::string> MultibodySim::columns() const {
       vec(u + "v_d");
     }
   }
+  if (model_.controller == MbControllerKind::kPathFollowing) {
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      const std::string u = "uav" + std::to_string(k + 1) + ".ctrl.";
+      for (const char* n : {"gamma", "gamma_dot", "v_L", "eta", "v_tilde", "path_error", "z_psi"})
+        c.push_back(u + n);
+      vec(u + "p_d");
+    }
+    vec("ref.p");
+    vec("ref.v");
+    c.push_back("ref.gamma");
+    c.push_back("ref.speed");
+  }
   return c;
 }
 
@@ -334,6 +388,27 @@ void MultibodySim::log_row(double* row) {
       row[i++] = s.transporting ? 1.0 : 0.0;
       put(s.v_d);
     }
+  }
+  if (model_.controller == MbControllerKind::kPathFollowing) {
+    double g_mean = 0.0;
+    for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+      const PathFollowingState& s = state_.pf[k];
+      row[i++] = s.gamma;
+      row[i++] = s.gamma_dot;
+      row[i++] = s.v_L;
+      row[i++] = s.eta;
+      row[i++] = s.v_tilde;
+      row[i++] = s.z1.norm();
+      row[i++] = s.z_psi;
+      put(s.p_d);
+      g_mean += s.gamma / static_cast<double>(model_.uavs.size());
+    }
+    // The load reference at the vehicles' mean path parameter.
+    const FormationPathPoint ref = formation_path(model_.path_following.path, -1, g_mean);
+    put(ref.p);
+    put(Vec3(ref.p_g * ref.speed.v));
+    row[i++] = g_mean;
+    row[i++] = ref.speed.v;
   }
 }
 

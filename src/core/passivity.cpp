@@ -4,61 +4,6 @@
 
 namespace slung {
 
-Eigen::MatrixXd incidence_matrix(const FormationGraph& g) {
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(g.n, static_cast<Eigen::Index>(g.edges.size()));
-  for (std::size_t k = 0; k < g.edges.size(); ++k) {
-    M(g.edges[k].first, static_cast<Eigen::Index>(k)) = 1.0;
-    M(g.edges[k].second, static_cast<Eigen::Index>(k)) = -1.0;
-  }
-  return M;
-}
-
-Eigen::MatrixXd kron_i3(const Eigen::MatrixXd& M) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(3 * M.rows(), 3 * M.cols());
-  for (Eigen::Index i = 0; i < M.rows(); ++i)
-    for (Eigen::Index j = 0; j < M.cols(); ++j)
-      D.block<3, 3>(3 * i, 3 * j) = M(i, j) * Eigen::Matrix3d::Identity();
-  return D;
-}
-
-Eigen::MatrixXd laplacian(const FormationGraph& g) {
-  const Eigen::MatrixXd M = incidence_matrix(g);
-  return M * M.transpose();
-}
-
-bool is_connected(const FormationGraph& g) {
-  if (g.n <= 1) return true;
-  std::vector<char> seen(g.n, 0);
-  std::vector<int> stack{0};
-  seen[0] = 1;
-  while (!stack.empty()) {
-    const int v = stack.back();
-    stack.pop_back();
-    for (const auto& [a, b] : g.edges) {
-      const int w = a == v ? b : (b == v ? a : -1);
-      if (w >= 0 && !seen[w]) seen[w] = 1, stack.push_back(w);
-    }
-  }
-  return std::all_of(seen.begin(), seen.end(), [](char c) { return c != 0; });
-}
-
-FormationGraph ring_graph(int n) {
-  FormationGraph g{n, {}};
-  for (int i = 0; i < n; ++i)
-    g.edges.emplace_back(std::min(i, (i + 1) % n), std::max(i, (i + 1) % n));
-  if (n == 2) g.edges.pop_back();
-  return g;
-}
-
-FormationGraph complete_graph(int n) {
-  // For three vehicles: the cyclic orientation of the thesis' (7.16), links 1-2, 2-3, 3-1.
-  if (n == 3) return FormationGraph{3, {{0, 1}, {1, 2}, {2, 0}}};
-  FormationGraph g{n, {}};
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) g.edges.emplace_back(i, j);
-  return g;
-}
-
 void mission_advance(const MissionParams& p, MissionState& s, double t, double dt) {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   for (const MissionSegment& seg : p.segments)

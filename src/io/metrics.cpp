@@ -274,6 +274,58 @@ void kinematic_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
   }
 }
 
+// Chapter 6 (Figures 6.5-6.8): coordination error, path-following error, load speed and the
+// spread of the wire tensions. "Constant-speed phase": every vehicle's gamma between the end of
+// the acceleration and the start of the deceleration.
+void path_following_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+  const auto& t = s["t"];
+  const std::size_t n = t.size(), nu = m.uavs.size();
+  const SpeedProfileParams& sp = m.path_following.path.speed;
+  const Col3 lv(s, "load.v");
+  double coord = 0, coord5 = 0, pe = 0, pe_all = 0, pe_sq = 0, spread = 0;
+  double v_min = 1e300, v_max = 0, t_const = 0;
+  std::size_t cnt = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double gmin = 1e300, gmax = -1e300, e = 0, tmin = 1e300, tmx = 0, tsum = 0;
+    for (std::size_t k = 0; k < nu; ++k) {
+      const std::string u = "uav" + std::to_string(k + 1);
+      const double g = s[u + ".ctrl.gamma"][i];
+      gmin = std::min(gmin, g);
+      gmax = std::max(gmax, g);
+      e = std::max(e, s[u + ".ctrl.path_error"][i]);
+      const double T = s["cable" + std::to_string(k + 1) + ".tension"][i];
+      tmin = std::min(tmin, T);
+      tmx = std::max(tmx, T);
+      tsum += T;
+    }
+    coord = std::max(coord, gmax - gmin);
+    if (t[i] >= 5.0) coord5 = std::max(coord5, gmax - gmin);
+    pe_all = std::max(pe_all, e);
+    if (gmin >= sp.accel_end && gmax <= sp.decel_start) {
+      if (cnt == 0) t_const = t[i];
+      ++cnt;
+      pe = std::max(pe, e);
+      pe_sq += e * e;
+      v_min = std::min(v_min, lv.norm(i));
+      v_max = std::max(v_max, lv.norm(i));
+      if (tsum > 0) spread = std::max(spread, (tmx - tmin) / (tsum / static_cast<double>(nu)));
+    }
+  }
+  out["coordination_error_max_m"] = coord;
+  out["coordination_error_max_after_5s_m"] = coord5;
+  out["path_error_max_m"] = pe_all;
+  out["constant_speed_phase_s"] = static_cast<double>(cnt) * (n > 1 ? t[1] - t[0] : 0.0);
+  out["constant_speed_phase_start_s"] = t_const;
+  if (cnt > 0) {
+    out["path_error_max_constant_speed_m"] = pe;
+    out["path_error_rms_constant_speed_m"] = std::sqrt(pe_sq / static_cast<double>(cnt));
+    out["load_speed_min_constant_speed_mps"] = v_min;
+    out["load_speed_max_constant_speed_mps"] = v_max;
+    out["tension_spread_max_constant_speed_pct"] = 100.0 * spread;
+  }
+  out["gamma_final_m"] = s["uav1.ctrl.gamma"][n - 1];
+}
+
 }  // namespace
 
 Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
@@ -327,6 +379,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
   out["wire_alignment_error_max_deg"] = worst_align;
   if (m.controller == MbControllerKind::kPassivity) passivity_metrics(s, m, out);
   if (m.controller == MbControllerKind::kKinematic) kinematic_metrics(s, m, out);
+  if (m.controller == MbControllerKind::kPathFollowing) path_following_metrics(s, m, out);
   return out;
 }
 

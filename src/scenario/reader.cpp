@@ -173,6 +173,35 @@ Eigen::VectorXd Section::vector(const std::string& key, const Eigen::VectorXd& d
   return v;
 }
 
+std::vector<std::vector<long>> Section::integer_lists(const std::string& key, long lo, long hi) {
+  known_.insert(key);
+  const YAML::Node n = value(key);
+  std::vector<std::vector<long>> out;
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) fail(key, "must be a list of lists of whole numbers");
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node row = n[i];
+    if (!row.IsSequence())
+      fail(key, fmt::format("item {} must be a list of whole numbers (got '{}')", i + 1,
+                            row.IsScalar() ? row.Scalar() : std::string("a mapping")));
+    std::vector<long> r;
+    YAML::Node rs(YAML::NodeType::Sequence);
+    rs.SetStyle(YAML::EmitterStyle::Flow);
+    for (std::size_t j = 0; j < row.size(); ++j) {
+      const double v = parse_number(row[j], key);
+      if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+        fail(key, fmt::format("item {}: {} is not a whole number in [{}, {}]", i + 1, v, lo, hi));
+      r.push_back(static_cast<long>(v));
+      rs.push_back(static_cast<long>(v));
+    }
+    seq.push_back(rs);
+    out.push_back(r);
+  }
+  out_[key] = seq;
+  return out;
+}
+
 Eigen::Vector3d Section::vec3(const std::string& key, const Eigen::Vector3d& def,
                               const Check& check) {
   return vector(key, def, 3, check);

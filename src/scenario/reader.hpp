@@ -51,6 +51,8 @@ class Section {
   Eigen::Vector3d vec3(const std::string& key, const Eigen::Vector3d& def, const Check& check = {});
   Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& def, Eigen::Index size,
                          const Check& check = {});
+  // A list of lists of whole numbers in [lo, hi], e.g. an adjacency list [[2, 3], [1], [1]].
+  std::vector<std::vector<long>> integer_lists(const std::string& key, long lo, long hi);
   bool has(const std::string& key) const;
 
   // Nested mapping (absent -> empty section filled with defaults) and list of mappings.

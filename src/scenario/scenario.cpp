@@ -296,18 +296,24 @@ void read_passivity(Section& ctl, MultibodySimModel& w) {
   mi.finish();
 }
 
+// Controllers that read each vehicle's own load cell: vehicle k must hang on cable k to the load.
+void require_own_cables(const Section& ctl, const MultibodySimModel& w, const char* what,
+                        const char* measures) {
+  for (std::size_t k = 0; k < w.uavs.size(); ++k) {
+    const bool ok = k < w.mb.cables.size() && w.mb.cables[k].body_a == static_cast<int>(k) &&
+                    w.mb.cables[k].body_b == w.load;
+    if (!ok)
+      ctl.fail("type", fmt::format("the {} controller needs cable {} from uav{} to load (each "
+                                   "vehicle measures its own {})",
+                                   what, k + 1, k + 1, measures));
+  }
+}
+
 // Chapter 5 kinematic controller: vehicle k must hang on cable k to the load.
 void read_kinematic(Section& ctl, MultibodySimModel& w) {
   KinematicParams& p = w.kinematic;
   const std::size_t n = w.uavs.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const bool ok = k < w.mb.cables.size() && w.mb.cables[k].body_a == static_cast<int>(k) &&
-                    w.mb.cables[k].body_b == w.load;
-    if (!ok)
-      ctl.fail("type", fmt::format("the kinematic controller needs cable {} from uav{} to load "
-                                   "(each vehicle measures its own wire)",
-                                   k + 1, k + 1));
-  }
+  require_own_cables(ctl, w, "kinematic", "wire");
   p.k1 = ctl.number("k1", p.k1, positive());
   p.k2 = ctl.number("k2", p.k2, positive());
   p.Kp = ctl.vec3("Kp", p.Kp, positive());
@@ -334,6 +340,93 @@ void read_kinematic(Section& ctl, MultibodySimModel& w) {
   p.transport_speed_max = t.number("speed_max", p.transport_speed_max, positive());
   p.transport_accel_max = t.number("accel_max", p.transport_accel_max, positive());
   t.finish();
+}
+
+// Chapter 6 coordinated path following: vehicle k on cable k; the formation's wire lengths are
+// the cables'.
+void read_path_following(Section& ctl, MultibodySimModel& w) {
+  PathFollowingParams& p = w.path_following;
+  const std::size_t n = w.uavs.size();
+  const auto ni = static_cast<Eigen::Index>(n);
+  require_own_cables(ctl, w, "path-following", "load force");
+  p.g = w.mb.g;
+  p.path.g = w.mb.g;
+  Section path = ctl.child("path");
+  const std::string kind = path.choice("type", "circle", {"circle", "line"});
+  p.path.path.kind = kind == "circle" ? LoadPathKind::kCircle : LoadPathKind::kLine;
+  p.path.path.origin = path.vec3("origin", p.path.path.origin);
+  if (p.path.path.kind == LoadPathKind::kCircle)
+    p.path.path.radius = path.number("radius", p.path.path.radius, positive());
+  p.path.path.heading = path.number("heading_deg", 0.0) * kDeg;
+  if (p.path.path.kind == LoadPathKind::kCircle)
+    p.path.path.turn = path.choice("turn", "right", {"right", "left"}) == "right" ? 1.0 : -1.0;
+  path.finish();
+  Section sp = ctl.child("speed");
+  SpeedProfileParams& s = p.path.speed;
+  s.v0 = sp.number("v0", s.v0, non_negative());
+  s.v_max = sp.number("v_max", s.v_max, positive());
+  s.v_end = sp.number("v_end", s.v_end, non_negative());
+  s.accel_end = sp.number("accel_end", s.accel_end, positive());
+  s.decel_start = sp.number("decel_start", s.decel_start, positive());
+  s.stop = sp.number("stop", s.stop, positive());
+  if (s.decel_start < s.accel_end)
+    sp.fail("decel_start",
+            fmt::format("must be >= accel_end = {} (got {})", s.accel_end, s.decel_start));
+  if (s.stop <= s.decel_start)
+    sp.fail("stop", fmt::format("must be > decel_start = {} (got {})", s.decel_start, s.stop));
+  sp.finish();
+  Section f = ctl.child("formation");
+  Eigen::VectorXd ld0(ni);
+  for (std::size_t k = 0; k < n; ++k)
+    ld0(static_cast<Eigen::Index>(k)) = 360.0 * static_cast<double>(k) / static_cast<double>(n);
+  const Eigen::VectorXd mu =
+      f.vector("mu_deg", Eigen::VectorXd::Constant(ni, 60.0), ni, in_range(-89.0, 89.0));
+  const Eigen::VectorXd l = f.vector("l_deg", ld0, ni, in_range(-360.0, 360.0));
+  f.finish();
+  for (std::size_t k = 0; k < n; ++k) {
+    p.path.mu.push_back(mu(static_cast<Eigen::Index>(k)) * kDeg);
+    p.path.l.push_back(l(static_cast<Eigen::Index>(k)) * kDeg);
+    p.path.length.push_back(w.mb.cables[k].length);
+  }
+  p.path.tilt = ctl.boolean("tilt", true);
+  p.coordinate = ctl.boolean("coordinate", true);
+  const Eigen::VectorXd g0 = ctl.vector("gamma0", Eigen::VectorXd::Zero(ni), ni);
+  for (std::size_t k = 0; k < n; ++k) p.gamma0.push_back(g0(static_cast<Eigen::Index>(k)));
+  Section g = ctl.child("gains");
+  p.Kp = g.vec3("Kp", p.Kp, positive());
+  p.Kd = g.vec3("Kd", p.Kd, positive());
+  p.k_psi = g.number("k_psi", p.k_psi, positive());
+  p.k_eta = g.number("k_eta", p.k_eta, positive());
+  p.K1 = g.number("K1", p.K1, positive());
+  p.K2 = g.number("K2", p.K2, positive());
+  p.D = g.vec3("D", p.D, non_negative());
+  g.finish();
+  // (6.47)-(6.49) the communication graph, as an adjacency list of 1-based vehicle numbers.
+  Section gs = ctl.child("graph");
+  const std::string gt = gs.choice("type", "adjacency", {"adjacency", "complete", "line", "ring"});
+  const std::vector<std::vector<long>> adj = gs.integer_lists("adjacency", 1, static_cast<long>(n));
+  if (gt == "adjacency") {
+    if (adj.size() != n)
+      gs.fail("adjacency", fmt::format("must list the neighbours of each of the {} vehicles "
+                                       "(got {} lists)",
+                                       n, adj.size()));
+    std::vector<std::vector<int>> a0(n);
+    for (std::size_t k = 0; k < n; ++k)
+      for (const long j : adj[k]) a0[k].push_back(static_cast<int>(j - 1));
+    const std::string e = graph_from_adjacency(a0, p.graph);
+    if (!e.empty()) gs.fail("adjacency", e);
+  } else {
+    const int ni2 = static_cast<int>(n);
+    p.graph = gt == "complete" ? complete_graph(ni2)
+              : gt == "line"   ? line_graph(ni2)
+                               : ring_graph(ni2);
+  }
+  if (!is_connected(p.graph))
+    gs.fail(gt == "adjacency" ? "adjacency" : "type",
+            fmt::format("the communication graph is not connected ({} vehicles, {} links): "
+                        "coordination needs a path between every two vehicles",
+                        n, p.graph.edges.size()));
+  gs.finish();
 }
 
 void read_multibody(Section& root, Scenario& sc, long long seed_override) {
@@ -438,16 +531,18 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   read_wind(root.child("wind"), w.wind);
   read_sensors_and_log(root, w.rates);
   Section ctl = root.child("controller");
-  const std::string type =
-      ctl.choice("type", "none", {"none", "cancel_constraint", "passivity", "kinematic"});
+  const std::string type = ctl.choice(
+      "type", "none", {"none", "cancel_constraint", "passivity", "kinematic", "path_following"});
   w.controller = type == "none"                ? MbControllerKind::kNone
                  : type == "cancel_constraint" ? MbControllerKind::kCancelConstraint
                  : type == "passivity"         ? MbControllerKind::kPassivity
-                                               : MbControllerKind::kKinematic;
+                 : type == "kinematic"         ? MbControllerKind::kKinematic
+                                               : MbControllerKind::kPathFollowing;
   w.rates.control_period = ctl.number("period", 0.01, positive());
   check_period(ctl, "period", w.rates.control_period, w.rates.dt);
   if (w.controller == MbControllerKind::kPassivity) read_passivity(ctl, w);
   if (w.controller == MbControllerKind::kKinematic) read_kinematic(ctl, w);
+  if (w.controller == MbControllerKind::kPathFollowing) read_path_following(ctl, w);
   ctl.finish();
   read_log(root, w.rates);
 }

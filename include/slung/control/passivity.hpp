@@ -8,25 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "slung/control/graph.hpp"
+
 namespace slung {
-
-// Undirected UAV graph with an orientation: edge k = (head, tail), vertices 0..n-1.
-struct FormationGraph {
-  int n = 0;
-  std::vector<std::pair<int, int>> edges;
-};
-
-// (7.4) incidence matrix M (n x E): +1 at the head, -1 at the tail of each edge.
-Eigen::MatrixXd incidence_matrix(const FormationGraph& g);
-// D = M (x) I3 (3n x 3E), the Kronecker product of (7.5).
-Eigen::MatrixXd kron_i3(const Eigen::MatrixXd& M);
-// Graph Laplacian L = M M^T.
-Eigen::MatrixXd laplacian(const FormationGraph& g);
-// True when every vertex can be reached from vertex 0.
-bool is_connected(const FormationGraph& g);
-// Ring 0-1-...-(n-1)-0 and complete graph, edges oriented head = lower index.
-FormationGraph ring_graph(int n);
-FormationGraph complete_graph(int n);
 
 // Mission velocity v(t) of Design 2: step targets at given times, followed with an
 // acceleration limit (so v' is known and bounded). Shared by all vehicles (a common plan).

@@ -11,6 +11,7 @@
 
 #include "slung/control/kinematic.hpp"
 #include "slung/control/passivity.hpp"
+#include "slung/control/path_following.hpp"
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
 #include "slung/sim/integrators.hpp"
@@ -33,6 +34,7 @@ enum class MbControllerKind {
   kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
   kPassivity,         // Chapter 7 formation control, Design 1 or 2 (passivity.design)
   kKinematic,         // Chapter 5 distributed kinematic control from wire angles and tension
+  kPathFollowing,     // Chapter 6 coordinated path following over a communication graph
 };
 
 struct MbInitialBody {
@@ -54,6 +56,7 @@ struct MultibodySimModel {
   std::vector<bool> initially_slack;   // per cable
   PassivityParams passivity;           // for kPassivity; graph vertices are uav indices
   KinematicParams kinematic;           // for kKinematic; vehicle k hangs on cable k
+  PathFollowingParams path_following;  // for kPathFollowing; graph vertices are uav indices
 };
 
 struct MultibodySimState {
@@ -77,6 +80,11 @@ struct MultibodySimState {
   // Chapter 5 controllers: per-vehicle states and the IMU acceleration samples.
   std::vector<KinematicVehicleState> kv;
   std::vector<Vec3> acc_meas;
+  // Chapter 6 controllers: per-vehicle states; what each vehicle broadcast (gamma, gamma') at
+  // the start of the control period, and the copies its neighbours received.
+  std::vector<PathFollowingState> pf;
+  std::vector<double> pf_gamma, pf_gamma_dot;
+  std::vector<std::vector<double>> pf_nb_gamma, pf_nb_gamma_dot;
 };
 
 class MultibodySim {
@@ -105,6 +113,7 @@ class MultibodySim {
   // Cable force on multirotor u: scale_tension x tensions + scale_impulse x snap impulses.
   void cable_force_now(int u, double scale_tension, double scale_impulse, Vec3& f) const;
   MultibodySimModel model_;
+  std::vector<std::vector<int>> neighbours_;  // communication graph of the Chapter 6 controller
   SchedulerDividers div_;
   MultibodySimState state_;
   MbWorkspace ws_;
