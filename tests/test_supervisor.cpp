@@ -113,6 +113,17 @@ TEST(Supervisor, TransitionThresholds) {
   EXPECT_FALSE(supervisor_step(SupervisorParams{}, s, in).changed);
   in.time_to_impact = 4.0;
   EXPECT_EQ(supervisor_step(SupervisorParams{}, s, in).mode, RecoveryMode::kStart);
+  // A profile longer than t_approach: approach starts approach_min before it.
+  SupervisorState s2;
+  in.start_lead = 9.0;
+  in.time_to_impact = 12.01;
+  EXPECT_FALSE(supervisor_step(SupervisorParams{}, s2, in).changed);
+  in.time_to_impact = 12.0;
+  EXPECT_EQ(supervisor_step(SupervisorParams{}, s2, in).mode, RecoveryMode::kApproach);
+  in.time_to_impact = 9.01;
+  EXPECT_FALSE(supervisor_step(SupervisorParams{}, s2, in).changed);
+  in.time_to_impact = 9.0;
+  EXPECT_EQ(supervisor_step(SupervisorParams{}, s2, in).mode, RecoveryMode::kStart);
 }
 
 // Approach falls back to standby when the fixed-wing leaves the gate.

@@ -1,5 +1,6 @@
 #include "slung/control/supervisor.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace slung {
@@ -63,6 +64,9 @@ SupervisorOutput supervisor_step(const SupervisorParams& p, SupervisorState& s,
   const double lead = in.start_lead > 0.0 ? in.start_lead : p.t_start;
   const double tti = in.time_to_impact;
   const double in_mode = in.t - s.t_entered;
+  // A long along-track profile (T > t_approach) moves the approach earlier, so the low-gain
+  // approach always precedes the start by approach_min.
+  const double t_approach = std::max(p.t_approach, lead + p.approach_min);
   if (in.abort != AbortReason::kNone && s.mode != RecoveryMode::kAbort) {
     // Abort from any mode (latched).
     go(RecoveryMode::kAbort, abort_reason_name(in.abort));
@@ -71,7 +75,7 @@ SupervisorOutput supervisor_step(const SupervisorParams& p, SupervisorState& s,
   } else {
     switch (s.mode) {
       case RecoveryMode::kStandby:
-        if (in.approaching && tti > 0.0 && tti <= p.t_approach) {
+        if (in.approaching && tti > 0.0 && tti <= t_approach) {
           go(RecoveryMode::kApproach, "time to impact below t_approach");
         }
         break;
@@ -99,7 +103,7 @@ SupervisorOutput supervisor_step(const SupervisorParams& p, SupervisorState& s,
         if (in_mode >= p.catch_hold) go(RecoveryMode::kReturn, "catch held");
         break;
       case RecoveryMode::kRetry:
-        if (in_mode >= p.retry_min && !(in.approaching && tti <= p.t_approach)) {
+        if (in_mode >= p.retry_min && !(in.approaching && tti <= t_approach)) {
           go(RecoveryMode::kStandby, "ready for the next pass");
         }
         break;

@@ -1,9 +1,9 @@
 // Supervisor of the net recovery (Sections 8.2.1 and 8.3.4): the mode machine
-//   standby --(time to impact <= t_approach)--> approach --(<= the along-track profile
-//   duration T)--> start --(catch)--> catch --(catch_hold)--> return
-//   start --(miss, or past r_c by miss_grace without a catch)--> retry --(retry_min and the
-//   fixed-wing gone)--> standby (next pass); approach --(fixed-wing left the gate)--> standby;
-//   any mode --(failsafe)--> abort (latched).
+//   standby --(time to impact <= max(t_approach, T + approach_min))--> approach --(<= the
+//   along-track profile duration T)--> start --(catch)--> catch --(catch_hold)--> return start
+//   --(miss, or past r_c by miss_grace without a catch)--> retry --(retry_min and the fixed-wing
+//   gone)--> standby (next pass); approach --(fixed-wing left the gate)--> standby; any mode
+//   --(failsafe)--> abort (latched).
 // Each mode selects a tuning profile (standby/retry/return/abort: cruise; approach: normal;
 // start/catch: high gain) and the start transition starts the along-track profile.
 // A pure step function on explicit state; times in s, positions in {n} or {p} as named.
@@ -36,11 +36,13 @@ ImpactPrediction predict_impact(const VirtualRunway& rw, const Vec3& p_f_n, cons
                                 const ImpactGate& gate = {});
 
 struct SupervisorParams {
-  double t_approach = 10.0;  // s before impact: start cross-track tracking (low gain)
-  double t_start = 4.0;      // s before impact: start (used when no profile duration is given)
-  double miss_grace = 1.0;   // s past the predicted impact without a catch: a miss
-  double catch_hold = 3.0;   // s in catch (tracking held, net braking) before return
-  double retry_min = 5.0;    // s in retry before standby may be re-entered
+  double t_approach = 10.0;   // s before impact: start cross-track tracking (low gain)
+  double approach_min = 3.0;  // s of approach at least before start: approach begins at
+                              // max(t_approach, start lead + approach_min) before impact
+  double t_start = 4.0;       // s before impact: start (used when no profile duration is given)
+  double miss_grace = 1.0;    // s past the predicted impact without a catch: a miss
+  double catch_hold = 3.0;    // s in catch (tracking held, net braking) before return
+  double retry_min = 5.0;     // s in retry before standby may be re-entered
 };
 
 struct SupervisorInput {
