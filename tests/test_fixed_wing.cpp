@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -119,6 +120,8 @@ TEST(FixedWing, L1ConvergesToStraightLeg) {
     EXPECT_LT(std::abs(e), 0.05) << "offset " << offset;
     EXPECT_NEAR(s.chi, 0.0, 1e-3);
     EXPECT_LT(overshoot, 0.1 * std::abs(offset)) << "offset " << offset;
+    std::printf("[measured] L1 from %+.0f m: overshoot %.2f m, final cross-track %.1e m\n", offset,
+                overshoot, e);
     EXPECT_EQ(st.leg, 0);
   }
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "slung/control/supervisor.hpp"
 #include "slung/dynamics/fixed_wing.hpp"
@@ -136,6 +137,10 @@ TEST(RecoveryLoop, KinematicNetCatchesAtTheRecoveryPoint) {
             r.rel_speed, r.t_hit - r.t_high_gain, r.plan.duration);
         EXPECT_NEAR(r.t_hit - r.t_high_gain, r.plan.duration, 0.15);
         EXPECT_EQ(r.final_mode, RecoveryMode::kReturn);
+        std::printf(
+            "[measured] loop r_c %2.0f m, gps %.0f m, offset %.0f m: hit y %+.3f m, edge %.2f m, "
+            "net at %.2f m, relative speed %.2f m/s\n",
+            r_c, amp, offset, r.hit.hit.x(), r.hit.edge_distance, r.x_net_at_hit, r.rel_speed);
       }
     }
   }
