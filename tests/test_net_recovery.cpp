@@ -32,14 +32,13 @@ TEST(Runway, TransformsRoundTrip) {
         (runway_from_ned(rw, rw.origin + 2 * ahead + 3 * right + Vec3(0, 0, 1)) - Vec3(2, 3, 1))
             .norm(),
         1e-12);
-    EXPECT_DOUBLE_EQ(runway_rotation(rw).determinant(), runway_rotation(rw).determinant());
     EXPECT_NEAR(runway_rotation(rw).determinant(), 1.0, 1e-12);
   }
   VirtualRunway east;
   east.heading = std::numbers::pi / 2;
   // East runway: right is South.
   EXPECT_LT((runway_from_ned(east, Vec3(-1, 5, 0)) - Vec3(5, 1, 0)).norm(), 1e-12);
-  EXPECT_LT((cross_track(Vec3(5, 1, -2)) - Vec2(1, -2)).norm(), 0.0 + 1e-15);
+  EXPECT_LT((cross_track(Vec3(5, 1, -2)) - Vec2(1, -2)).norm(), 1e-15);
 }
 
 // The runway aligned with the pattern's landing leg: the leg is its centreline, r_c on it.
