@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "slung/platform/links.hpp"
+#include "slung/platform/navigation.hpp"
+#include "slung/platform/sensors.hpp"
 #include "slung/sim/multibody_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
@@ -139,4 +142,93 @@ TEST(NoAllocation, MultibodyPointLoad) {
 }
 TEST(NoAllocation, MultibodyRigidLoad) {
   expect_no_allocation_mb(three_lift(true));
+}
+
+namespace {
+
+PlatformTruth moving(double t) {
+  PlatformTruth x;
+  x.p = Eigen::Vector3d(3 * std::sin(t), 2 * std::cos(t), -10);
+  x.v = Eigen::Vector3d(3 * std::cos(t), -2 * std::sin(t), 0);
+  x.a = Eigen::Vector3d(-3 * std::sin(t), -2 * std::cos(t), 0);
+  x.R = rotation_zyx(0.1 * std::sin(t), 0.1 * std::cos(t), 0.3 * t);
+  x.wire_n = Eigen::Vector3d(0.1 * std::sin(t), 0.0, 1.0).normalized();
+  x.tension = 10.0;
+  return x;
+}
+
+}  // namespace
+
+// Every sensor (with an RTK loss), the fused navigation filter (roll-back and replay of delayed
+// GNSS) and a TDMA network with loss and an outage, stepped 20,000 ticks after init.
+TEST(NoAllocation, PlatformSensorsNetworkNavigation) {
+  const double dt = 0.01;
+  GnssParams gp;
+  gp.intervals = {{50.0, 80.0, GnssFix::kLost}};
+  GnssReceiver gnss;
+  gnss.init(gp, dt, 1);
+  Telemetry tel;
+  tel.init(TelemetryParams{}, dt, 2);
+  Imu imu;
+  imu.init(ImuParams{}, dt, 3);
+  GimbalEncoders gim;
+  gim.init(GimbalParams{}, dt, 4);
+  LoadCell cell;
+  cell.init(LoadCellParams{}, dt, 5);
+  BatteryParams bp;
+  BatteryState bat;
+  battery_init(bp, bat);
+  Navigation nav;
+  nav.init(NavParams{}, moving(0).p, moving(0).v);
+  LinkParams lp;
+  lp.latency = 0.02;
+  lp.loss = 0.1;
+  lp.outages = {{30.0, 40.0}};
+  NetworkParams np = NetworkParams::full_mesh(4, lp, 0.005);
+  np.queue_capacity = 8;
+  Network net;
+  net.init(np, 6);
+  Inbox inbox;
+  inbox.init(16);
+  long delivered = 0, fixes = 0;
+
+  const long before = g_allocs.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (long k = 0; k < 20000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const PlatformTruth x = moving(t);
+    ImuSample is;
+    if (imu.step(t, x, is)) nav.imu(is.t_meas, is.f_b, x.R);
+    GnssSample gs;
+    if (gnss.step(t, x, gs)) {
+      nav.gnss(gs);
+      ++fixes;
+    }
+    TelemetrySample ts;
+    tel.step(t, x, ts);
+    GimbalSample gm;
+    gim.step(t, x, gm);
+    LoadCellSample ls;
+    cell.step(t, x, ls);
+    battery_step(bp, bat, 30.0, dt);
+    const NavEstimate e = nav.estimate(t);
+    Message m;
+    m.from = static_cast<int>(k % 4);
+    m.to = kBroadcast;
+    m.count = 6;
+    for (int i = 0; i < 3; ++i) {
+      m.data[static_cast<std::size_t>(i)] = e.p(i);
+      m.data[static_cast<std::size_t>(3 + i)] = e.v(i);
+    }
+    net.send(m, t);
+    for (int node = 0; node < 4; ++node) {
+      inbox.clear();
+      delivered += net.deliver(t, node, inbox);
+    }
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_GT(delivered, 10000);
+  EXPECT_EQ(fixes, 1998);
+  EXPECT_GT(nav.updates(), 1990);
 }
