@@ -25,7 +25,7 @@ PlatformTruth trajectory(double t) {
 
 struct RunResult {
   double rms_fused = 0.0, rms_raw = 0.0;  // position error RMS (m) over the scored window
-  double max_axis_fused = 0.0;            // largest per-axis position error (m) in the window
+  Vec3 max_abs_fused = Vec3::Zero();      // largest position error per axis (m) in the window
   double rms_v_fused = 0.0;
   Vec3 bias_err = Vec3::Zero();  // estimated - true accelerometer bias at the end
   bool spd = true;               // P symmetric positive definite at every tick
@@ -91,7 +91,7 @@ RunResult run(const GnssParams& gp, const ImuParams& ip, const NavParams& np, do
     se_f += ef.squaredNorm();
     se_r += (raw.p - x.p).squaredNorm();
     se_v += (e.v - x.v).squaredNorm();
-    r.max_axis_fused = std::max(r.max_axis_fused, ef.cwiseAbs().maxCoeff());
+    r.max_abs_fused = r.max_abs_fused.cwiseMax(ef.cwiseAbs());
     ++r.ticks;
   }
   const double n = static_cast<double>(r.ticks);
@@ -152,21 +152,24 @@ TEST(NavFused, DelayCompensationMatters) {
       << good.rms_fused << " vs zero-latency " << ideal.rms_fused;
 }
 
-// RTK lost for 40 s (code GPS, metre-level Gauss-Markov bias): the fused estimate stays inside
-// the code-GPS error bound 3 sqrt(sigma_b^2 + sigma_w^2) per axis, and recovers to centimetres
-// after the fix returns.
+// RTK lost for 40 s (code GPS, metre-level Gauss-Markov bias): on five seeds the fused
+// estimate stays inside the code-GPS error bound 3 sqrt(sigma_b,i^2 + sigma_w^2) on each axis i,
+// its RMS error is below the raw code-GPS sample's (the IMU, the GNSS velocity and the memory of
+// the last RTK fix), and it recovers to centimetres after the fix returns.
 TEST(NavFused, FallsBackToCodeGpsWhenRtkLost) {
   GnssParams gp;
   gp.intervals = {{20.0, 60.0, GnssFix::kLost}};
-  const double bound =
-      3.0 * std::sqrt(gp.code_bias_sigma.minCoeff() * gp.code_bias_sigma.minCoeff() +
-                      gp.sigma_p_code * gp.sigma_p_code);
-  for (std::uint64_t seed : {1, 2, 3}) {
+  const Vec3 bound =
+      3.0 * (gp.code_bias_sigma.array().square() + gp.sigma_p_code * gp.sigma_p_code).sqrt();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const RunResult lost = run(gp, noisy_imu(), NavParams{}, 60.0, 20.0, 60.0, {.seed = seed});
-    RecordProperty("lost_rms_fused_m_seed" + std::to_string(seed), std::to_string(lost.rms_fused));
-    RecordProperty("lost_rms_raw_m_seed" + std::to_string(seed), std::to_string(lost.rms_raw));
-    EXPECT_LT(lost.max_axis_fused, bound) << seed;
-    EXPECT_LT(lost.rms_fused, lost.rms_raw * 1.2) << seed;
+    const std::string k = std::to_string(seed);
+    RecordProperty("lost_rms_fused_m_seed" + k, std::to_string(lost.rms_fused));
+    RecordProperty("lost_rms_raw_m_seed" + k, std::to_string(lost.rms_raw));
+    RecordProperty("lost_max_over_bound_seed" + k,
+                   std::to_string(lost.max_abs_fused.cwiseQuotient(bound).maxCoeff()));
+    for (int i = 0; i < 3; ++i) EXPECT_LT(lost.max_abs_fused(i), bound(i)) << seed << " " << i;
+    EXPECT_LT(lost.rms_fused, 0.8 * lost.rms_raw) << seed;
     EXPECT_TRUE(lost.spd);
     const RunResult back = run(gp, noisy_imu(), NavParams{}, 80.0, 70.0, 80.0, {.seed = seed});
     EXPECT_LT(back.rms_fused, 0.05) << seed;
