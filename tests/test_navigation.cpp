@@ -193,6 +193,18 @@ TEST(NavFused, CovarianceSymmetricPositiveDefiniteAndBias) {
   EXPECT_LT(r.rms_fused, nb.rms_fused);
 }
 
+TEST(NavParams, Validation) {
+  EXPECT_EQ(validate(NavParams{}), "");
+  NavParams p;
+  p.history = 0.0;
+  EXPECT_NE(validate(p), "");
+  p = NavParams{};
+  p.sigma_p_fix = 0.0;
+  EXPECT_NE(validate(p), "");
+  Navigation nav;
+  EXPECT_THROW(nav.init(p, Vec3::Zero(), Vec3::Zero()), std::invalid_argument);
+}
+
 TEST(NavRaw, ReturnsLatestSampleAsIs) {
   NavParams np;
   np.mode = NavMode::kRaw;

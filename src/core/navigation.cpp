@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <stdexcept>
 
 namespace slung {
 
@@ -30,10 +31,23 @@ void kalman_update(Vec9& x, Mat9& P, const Eigen::Matrix<double, M, 9>& H,
 
 }  // namespace
 
+std::string validate(const NavParams& p) {
+  if (!(p.history > 0.0)) return "navigation: history must be > 0";
+  if (!(p.imu_period > 0.0)) return "navigation: imu_period must be > 0";
+  if (p.accel_sigma < 0 || p.accel_extra < 0 || p.accel_bias_rw < 0 || p.p0_sigma < 0 ||
+      p.v0_sigma < 0 || p.b0_sigma < 0)
+    return "navigation: process and initial sigmas must be >= 0";
+  if (!(p.sigma_p_fix > 0 && p.sigma_p_float > 0 && (p.sigma_p_code.array() > 0).all() &&
+        p.sigma_v_rtk > 0 && p.sigma_v_code > 0))
+    return "navigation: measurement sigmas must be > 0";
+  return {};
+}
+
 void Navigation::init(const NavParams& p, const Vec3& p0, const Vec3& v0) {
+  const std::string err = validate(p);
+  if (!err.empty()) throw std::invalid_argument(err);
   p_ = p;
-  const double period = p.imu_period > 0.0 ? p.imu_period : 0.01;
-  hist_.init(static_cast<std::size_t>(std::ceil(p.history / period)) + 2);
+  hist_.init(static_cast<std::size_t>(std::ceil(p.history / p.imu_period)) + 2);
   x0_.setZero();
   x0_.segment<3>(0) = p0;
   x0_.segment<3>(3) = v0;

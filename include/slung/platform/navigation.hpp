@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "slung/math/rotation.hpp"
 #include "slung/platform/ring_buffer.hpp"
@@ -49,6 +50,9 @@ struct NavParams {
   bool use_velocity = true;  // also fuse the GNSS velocity
 };
 
+// Empty when valid: history > 0, imu_period > 0, every sigma >= 0 (measurement sigmas > 0).
+std::string validate(const NavParams& p);
+
 struct NavEstimate {
   double t = 0.0;                  // time the estimate refers to (s)
   Vec3 p = Vec3::Zero();           // {n} (m)
@@ -60,7 +64,8 @@ struct NavEstimate {
 
 class Navigation {
  public:
-  // Allocates the history; p0, v0 the initial guess (the first GNSS sample in raw mode).
+  // Allocates the history; p0, v0 the initial guess. Throws std::invalid_argument with
+  // validate()'s message.
   void init(const NavParams& p, const Vec3& p0, const Vec3& v0);
 
   // Feeds an IMU sample taken at t (s): specific force f_b {b} (m/s^2) with the attitude R_nb
