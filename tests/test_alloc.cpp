@@ -183,9 +183,17 @@ TEST(NoAllocation, MultibodyPathFollowing) {
   w.rates.dt = 0.01;
   w.rates.control_period = 0.01;
   w.rates.sensor_period = 0.01;
+  // On-board sensors, fused navigation and a TDMA radio with an outage, too.
+  w.sensors.assign(3, VehicleSensorParams{});
+  for (VehicleSensorParams& s : w.sensors) s.perfect = false;
+  LinkParams proto;
+  proto.outages.push_back({1.0, 1.3});
+  w.links = NetworkParams::full_mesh(3, proto, 0.01);
   MultibodySim sim(w, 3);
   expect_no_allocation(sim);
   EXPECT_GT(sim.state().pf[0].gamma, 1.0);  // it moved along the path
+  EXPECT_GT(sim.state().agents[0].gnss_samples(), 20);
+  EXPECT_GT(sim.state().net.stats(0).dropped_outage, 0);
 }
 
 namespace {

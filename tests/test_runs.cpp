@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "io/run.hpp"
@@ -222,4 +223,85 @@ TEST(Ch6Runs, CoordinatedPathFollowing) {
   const auto tilted = run("ch6_circle").metrics;
   EXPECT_GT(flat.at("tension_spread_max_constant_speed_pct"),
             tilted.at("tension_spread_max_constant_speed_pct"));
+}
+
+// The on-board platform (issue: sensors, links, agents). Raw delayed RTK against the Chapter 9
+// fused estimator: tracking error RMS for the Ch. 3 damped step and link error RMS for the
+// Ch. 7 Design 2 transit, each at least 30 % lower with fusion.
+TEST(PlatformRuns, FusedNavigationBeatsRawDelayedRtk) {
+  const auto r3 = run("ch3_step_rtk").metrics, f3 = run("ch3_step_rtk_fused").metrics;
+  print("ch3_step_rtk tracking_error_rms_m", r3.at("tracking_error_rms_m"));
+  print("ch3_step_rtk_fused tracking_error_rms_m", f3.at("tracking_error_rms_m"));
+  print("ch3_step_rtk uav1_nav_error_rms_m", r3.at("uav1_nav_error_rms_m"));
+  print("ch3_step_rtk_fused uav1_nav_error_rms_m", f3.at("uav1_nav_error_rms_m"));
+  EXPECT_LT(f3.at("tracking_error_rms_m"), 0.7 * r3.at("tracking_error_rms_m"));
+  EXPECT_LT(f3.at("uav1_nav_error_rms_m"), 0.7 * r3.at("uav1_nav_error_rms_m"));
+  const auto r7 = run("ch7_design2_rtk").metrics, f7 = run("ch7_design2_rtk_fused").metrics;
+  print("ch7_design2_rtk link_error_rms_after5s_m", r7.at("link_error_rms_after5s_m"));
+  print("ch7_design2_rtk_fused link_error_rms_after5s_m", f7.at("link_error_rms_after5s_m"));
+  EXPECT_LT(f7.at("link_error_rms_after5s_m"), 0.7 * r7.at("link_error_rms_after5s_m"));
+  // The delay is what hurts: the raw estimate lags by about v x (latency + period / 2).
+  EXPECT_GT(r7.at("uav1_nav_error_rms_m"), 5.0 * f7.at("uav1_nav_error_rms_m"));
+}
+
+// A 0.3 s outage of every link mid-transit: the formation stays stable, the radio statistics in
+// summary.json count the messages lost in the window.
+TEST(PlatformRuns, OutageStaysStable) {
+  const auto res = run("ch7_design2_outage");
+  const auto& m = res.metrics;
+  print("ch7_design2_outage link_error_max_outage_m", m.at("link_error_max_outage_m"));
+  print("ch7_design2_outage link_error_max_before_outage_m",
+        m.at("link_error_max_before_outage_m"));
+  EXPECT_LT(m.at("link_error_max_outage_m"), 0.5);
+  EXPECT_LT(m.at("link_error_max_last10s_m"), 0.5);
+  const fs::path dir = fs::path(SLUNG_TEST_TMP) / "runs_OutageStaysStable/ch7_design2_outage";
+  const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
+  long lost = 0, sent = 0;
+  for (const auto& [name, l] : j.at("links").items()) {
+    lost += l.at("dropped_outage").get<long>();
+    sent += l.at("sent").get<long>();
+    EXPECT_NEAR(l.at("mean_latency_s").get<double>(), 0.02, 0.03) << name;
+  }
+  // 30 Hz broadcasts on 6 directed links over 0.3 s: 9 or 10 per link.
+  EXPECT_GE(lost, 6 * 9);
+  EXPECT_LE(lost, 6 * 10);
+  EXPECT_GT(sent, 6 * 2000);
+}
+
+// Noise on, same seed: byte-identical logs; another seed differs.
+TEST(PlatformRuns, DeterministicWithNoise) {
+  run("ch3_step_rtk_fused", {}, "_a");
+  run("ch3_step_rtk_fused", {}, "_b");
+  run("ch3_step_rtk_fused", {"sim.seed=7"}, "_c");
+  const fs::path base = fs::path(SLUNG_TEST_TMP) / "runs_DeterministicWithNoise";
+  const std::string a = slurp(base / "ch3_step_rtk_fused_a/log.csv");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, slurp(base / "ch3_step_rtk_fused_b/log.csv"));
+  EXPECT_NE(a, slurp(base / "ch3_step_rtk_fused_c/log.csv"));
+}
+
+// With the perfect profile and instant links every controller input is the truth of its tick:
+// each agent's estimate is the vehicle's true state and what it heard from the others is their
+// true state at the same instant (so results are as before the agents existed).
+TEST(PlatformRuns, PerfectAgentsSeeTheTruth) {
+  for (const char* name : {"ch7_design2", "ch6_circle"}) {
+    const auto sc = scenario::load_scenario(io::bundled_scenario_dir() + "/" + name + ".yaml", {});
+    MultibodySim sim(sc.multibody, sc.seed);
+    const std::size_t nu = sc.multibody.uavs.size();
+    double worst = 0;
+    for (int k = 0; k < 500; ++k) {
+      std::vector<Eigen::Vector3d> p(nu);
+      for (std::size_t u = 0; u < nu; ++u)
+        p[u] = mb_position(sim.model().mb, sim.state().x, sc.multibody.uavs[u].body);
+      const bool control = sim.state().tick % 10 == 0;
+      ASSERT_FALSE(sim.step().has_value());
+      if (!control) continue;
+      for (std::size_t u = 0; u < nu; ++u) {
+        worst = std::max(worst, (sim.state().agents[u].measurement().p - p[u]).norm());
+        for (std::size_t j = 0; j < nu; ++j)
+          if (j != u) worst = std::max(worst, (sim.state().heard_p[u * nu + j] - p[j]).norm());
+      }
+    }
+    EXPECT_EQ(worst, 0.0) << name;
+  }
 }

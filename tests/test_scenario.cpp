@@ -249,3 +249,25 @@ TEST(Scenario, PathFollowingGraphChecked) {
   EXPECT_NE(e.find("key 'controller.speed.decel_start': must be >= accel_end"), std::string::npos)
       << e;
 }
+
+// On-board sensors: timings must be whole numbers of physics steps; the radio's outage window
+// must be ordered; unknown sensor keys are named.
+TEST(Scenario, PlatformKeysChecked) {
+  const std::string bundled = std::string(SLUNG_SCENARIO_DIR) + "/ch3_step_rtk_fused.yaml";
+  std::ifstream in(bundled);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(error_of(text), "");
+  std::string e = error_of(text, {"sensors.gnss.latency=0.2005"});
+  EXPECT_NE(e.find("key 'sensors.gnss.period'"), std::string::npos) << e;
+  EXPECT_NE(e.find("latency"), std::string::npos) << e;
+  e = error_of(text, {"sensors.nav.mode=kalman"});
+  EXPECT_NE(e.find("key 'sensors.nav.mode'"), std::string::npos) << e;
+  e = error_of(text, {"sensors.gnss.sigma_fix=0.1"});
+  EXPECT_NE(e.find("sigma_p_fix"), std::string::npos) << e;
+  const std::string outage = std::string(SLUNG_SCENARIO_DIR) + "/ch7_design2_outage.yaml";
+  std::ifstream in2(outage);
+  const std::string t2((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(error_of(t2), "");
+  e = error_of(replace(t2, "{start: 30.0, end: 30.3}", "{start: 30.0, end: 29.0}"));
+  EXPECT_NE(e.find("key 'links.outages[0].end': must be >= start"), std::string::npos) << e;
+}

@@ -38,8 +38,6 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
   if (model_.controller == MbControllerKind::kPassivity) {
     state_.pv.assign(nu, PassivityVehicleState{});
     state_.z_d = desired_links(model_.passivity);
-    state_.z.assign(state_.z_d.size(), Vec3::Zero());
-    state_.z_dot.assign(state_.z_d.size(), Vec3::Zero());
   }
   if (model_.controller == MbControllerKind::kKinematic)
     state_.kv.assign(nu, KinematicVehicleState{});
@@ -58,6 +56,34 @@ MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
     }
   }
   state_.acc_meas.assign(nu, Vec3::Zero());
+  // The on-board side: one agent per vehicle, the radio between them.
+  state_.agents.resize(nu);
+  for (std::size_t k = 0; k < nu; ++k) {
+    const VehicleSensorParams sp =
+        k < model_.sensors.size() ? model_.sensors[k] : VehicleSensorParams{};
+    const int b = model_.uavs[k].body;
+    state_.agents[k].init(sp, model_.rates.dt, seed * 1000003ULL + 7919ULL * (k + 1),
+                          mb_position(m, state_.x, b), mb_velocity(m, state_.x, b));
+  }
+  const int n_nodes = static_cast<int>(nu);
+  state_.net.init(model_.links.nodes == n_nodes ? model_.links : NetworkParams::instant(n_nodes),
+                  seed * 2654435761ULL + 12345ULL);
+  state_.inbox.resize(nu);
+  for (Inbox& ib : state_.inbox) ib.init(8 * nu + 8);
+  state_.heard_p.assign(nu * nu, Vec3::Zero());
+  state_.heard_v.assign(nu * nu, Vec3::Zero());
+  state_.heard_gamma.assign(nu * nu, 0.0);
+  state_.heard_gamma_dot.assign(nu * nu, 0.0);
+  state_.heard_t.assign(nu * nu, 0.0);
+  for (std::size_t u = 0; u < nu; ++u)
+    for (std::size_t j = 0; j < nu; ++j) {
+      state_.heard_p[u * nu + j] = mb_position(m, state_.x, model_.uavs[j].body);
+      state_.heard_v[u * nu + j] = mb_velocity(m, state_.x, model_.uavs[j].body);
+    }
+  const std::size_t n_edges =
+      model_.controller == MbControllerKind::kPassivity ? model_.passivity.graph.edges.size() : 0;
+  state_.z_view.assign(nu, std::vector<Vec3>(n_edges, Vec3::Zero()));
+  state_.z_dot_view.assign(nu, std::vector<Vec3>(n_edges, Vec3::Zero()));
   loads_.force.assign(m.bodies.size(), Vec3::Zero());
   loads_.torque.assign(m.bodies.size(), Vec3::Zero());
   dx_.setZero(m.nx);
@@ -115,6 +141,24 @@ void MultibodySim::cable_force_now(int u, double scale_tension, double scale_imp
   }
 }
 
+void MultibodySim::receive() {
+  const std::size_t nu = model_.uavs.size();
+  for (std::size_t u = 0; u < nu; ++u) {
+    Inbox& ib = state_.inbox[u];
+    ib.clear();
+    state_.net.deliver(state_.t, static_cast<int>(u), ib);
+    for (std::size_t i = 0; i < ib.size(); ++i) {
+      const Message& msg = ib[i];
+      const std::size_t idx = u * nu + static_cast<std::size_t>(msg.from);
+      state_.heard_p[idx] = Vec3(msg.data[0], msg.data[1], msg.data[2]);
+      state_.heard_v[idx] = Vec3(msg.data[3], msg.data[4], msg.data[5]);
+      state_.heard_gamma[idx] = msg.data[6];
+      state_.heard_gamma_dot[idx] = msg.data[7];
+      state_.heard_t[idx] = msg.t_sent;
+    }
+  }
+}
+
 void MultibodySim::sense_and_control() {
   const long k = state_.tick;
   const MultibodyModel& m = model_.mb;
@@ -132,24 +176,73 @@ void MultibodySim::sense_and_control() {
     }
     state_.cable_int_time = 0.0;
   }
+  // Each vehicle's sensors look at its truth: perfect ones on the sensor grid, modelled ones
+  // every tick (they keep their own rates and delays).
+  const std::size_t nu = model_.uavs.size();
+  const bool sensor_tick = k % div_.sensor_every == 0;
+  for (std::size_t u = 0; u < nu; ++u) {
+    VehicleAgent& ag = state_.agents[u];
+    if (ag.params().perfect && !sensor_tick) continue;
+    const int b = model_.uavs[u].body;
+    PlatformTruth x;
+    x.p = mb_position(m, state_.x, b);
+    x.v = mb_velocity(m, state_.x, b);
+    x.a = state_.acc_meas[u];
+    x.R = mb_attitude(m, state_.x, b).toRotationMatrix();
+    x.omega_b = mb_body_rate(m, state_.x, b);
+    const double T = state_.cable_force_meas[u].norm();
+    x.tension = T;
+    x.wire_n = T > 1e-12 ? Vec3(state_.cable_force_meas[u] / T) : Vec3::UnitZ();
+    ag.sense(state_.t, x);
+  }
+  // The radio: deliveries due now, into what each vehicle has heard.
+  if (nu > 1) receive();
   if (k % div_.control_every == 0) {
     const double dtc = static_cast<double>(div_.control_every) * model_.rates.dt;
+    // Every vehicle broadcasts its navigation state (and path parameter) at the start of the
+    // control period; with instant links the others hear it in this tick.
+    for (std::size_t u = 0; u < nu; ++u) {
+      const VehicleMeasurement& me = state_.agents[u].measurement();
+      Message msg;
+      msg.type = MessageType::kState;
+      msg.from = static_cast<int>(u);
+      msg.to = kBroadcast;
+      msg.count = 8;
+      for (int i = 0; i < 3; ++i) {
+        msg.data[static_cast<std::size_t>(i)] = me.p(i);
+        msg.data[static_cast<std::size_t>(3 + i)] = me.v(i);
+      }
+      if (model_.controller == MbControllerKind::kPathFollowing) {
+        msg.data[6] = state_.pf_gamma[u];
+        msg.data[7] = state_.pf_gamma_dot[u];
+      }
+      if (nu > 1) state_.net.send(msg, state_.t);
+    }
+    if (nu > 1) receive();
     if (model_.controller == MbControllerKind::kPassivity) {
-      // Relative positions and velocities along the graph edges (perfect relative sensing).
+      // Each vehicle's view of its edges: its own estimate against what the neighbour sent.
       const FormationGraph& g = model_.passivity.graph;
-      for (std::size_t e = 0; e < g.edges.size(); ++e) {
-        const int h = model_.uavs[g.edges[e].first].body, t = model_.uavs[g.edges[e].second].body;
-        state_.z[e] = mb_position(m, state_.x, h) - mb_position(m, state_.x, t);
-        state_.z_dot[e] = mb_velocity(m, state_.x, h) - mb_velocity(m, state_.x, t);
+      for (std::size_t u = 0; u < nu; ++u) {
+        const VehicleMeasurement& me = state_.agents[u].measurement();
+        for (std::size_t e = 0; e < g.edges.size(); ++e) {
+          const auto h = static_cast<std::size_t>(g.edges[e].first);
+          const auto t = static_cast<std::size_t>(g.edges[e].second);
+          if (u == h) {
+            state_.z_view[u][e] = me.p - state_.heard_p[u * nu + t];
+            state_.z_dot_view[u][e] = me.v - state_.heard_v[u * nu + t];
+          } else if (u == t) {
+            state_.z_view[u][e] = state_.heard_p[u * nu + h] - me.p;
+            state_.z_dot_view[u][e] = state_.heard_v[u * nu + h] - me.v;
+          }
+        }
       }
     }
     if (model_.controller == MbControllerKind::kPathFollowing) {
-      // Instant links: every vehicle receives its neighbours' broadcast of this instant.
-      for (std::size_t u = 0; u < model_.uavs.size(); ++u)
+      for (std::size_t u = 0; u < nu; ++u)
         for (std::size_t j = 0; j < neighbours_[u].size(); ++j) {
-          const auto n = static_cast<std::size_t>(neighbours_[u][j]);
-          state_.pf_nb_gamma[u][j] = state_.pf_gamma[n];
-          state_.pf_nb_gamma_dot[u][j] = state_.pf_gamma_dot[n];
+          const auto n = u * nu + static_cast<std::size_t>(neighbours_[u][j]);
+          state_.pf_nb_gamma[u][j] = state_.heard_gamma[n];
+          state_.pf_nb_gamma_dot[u][j] = state_.heard_gamma_dot[n];
         }
     }
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
@@ -157,36 +250,38 @@ void MultibodySim::sense_and_control() {
       double yaw_cmd = euler_zyx(mb_attitude(m, state_.x, uav.body).toRotationMatrix()).z();
       Vec3 F = uav.force + uav.force_amplitude *
                                std::sin(2.0 * 3.141592653589793 * uav.force_frequency * state_.t);
+      const VehicleMeasurement& me = state_.agents[u].measurement();
       if (model_.controller == MbControllerKind::kCancelConstraint)
-        F = -state_.cable_force_meas[u] - uav.params.mass * Vec3(0, 0, m.g);
+        F = -state_.cable_force_meas[u] * me.tension_scale - uav.params.mass * Vec3(0, 0, m.g);
       if (model_.controller == MbControllerKind::kKinematic) {
         KinematicInput in;
         in.mass = uav.params.mass;
-        in.p = mb_position(m, state_.x, uav.body);
-        in.v = mb_velocity(m, state_.x, uav.body);
-        in.a = state_.acc_meas[u];
-        in.tension = state_.cable_force_meas[u].norm();
+        in.p = me.p;
+        in.v = me.v;
+        in.a = me.acc;
+        in.tension = me.tension;
         // (5.16)-(5.17): wire angles from the relative position of vehicle and load.
-        in.wire = wire_angles(in.p - mb_position(m, state_.x, model_.load));
+        in.wire =
+            wire_angles(mb_position(m, state_.x, uav.body) - mb_position(m, state_.x, model_.load));
         F = kinematic_update(model_.kinematic, static_cast<int>(u), state_.kv[u], in, state_.t,
                              dtc);
       }
       if (model_.controller == MbControllerKind::kPassivity) {
         PassivityInput in;
-        in.v = mb_velocity(m, state_.x, uav.body);
+        in.v = me.v;
         in.mass = uav.params.mass;
-        in.z = &state_.z;
-        in.z_dot = &state_.z_dot;
+        in.z = &state_.z_view[u];
+        in.z_dot = &state_.z_dot_view[u];
         F = passivity_update(model_.passivity, static_cast<int>(u), state_.pv[u], in, state_.z_d,
                              state_.mission, dtc);
       }
       if (model_.controller == MbControllerKind::kPathFollowing) {
         PathFollowingInput in;
         in.mass = uav.params.mass;
-        in.p = mb_position(m, state_.x, uav.body);
-        in.v = mb_velocity(m, state_.x, uav.body);
+        in.p = me.p;
+        in.v = me.v;
         in.psi = yaw_cmd;
-        in.f_load = state_.cable_force_meas[u];
+        in.f_load = state_.cable_force_meas[u] * me.tension_scale;
         in.nb_gamma = state_.pf_nb_gamma[u].data();
         in.nb_gamma_dot = state_.pf_nb_gamma_dot[u].data();
         in.n_nb = static_cast<int>(neighbours_[u].size());
@@ -308,6 +403,12 @@ std::vector<std::string> MultibodySim::columns() const {
     c.push_back("ref.gamma");
     c.push_back("ref.speed");
   }
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+    const std::string u = "uav" + std::to_string(k + 1) + ".nav.";
+    vec(u + "p");
+    vec(u + "v");
+    c.push_back(u + "fix");
+  }
   return c;
 }
 
@@ -409,6 +510,12 @@ void MultibodySim::log_row(double* row) {
     put(Vec3(ref.p_g * ref.speed.v));
     row[i++] = g_mean;
     row[i++] = ref.speed.v;
+  }
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
+    const VehicleMeasurement& me = state_.agents[k].measurement();
+    put(me.p);
+    put(me.v);
+    row[i++] = static_cast<double>(me.fix);
   }
 }
 

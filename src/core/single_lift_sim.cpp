@@ -32,6 +32,7 @@ SingleLiftSim::SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed)
   state_.setpoint.q_d = quat_from_euler(0.0, 0.0, in.yaw);
   wind_init(model_.wind, state_.wind, seed);
   state_.rk45_h = model_.rates.dt;
+  state_.agent.init(model_.sensors, model_.rates.dt, seed * 1000003ULL + 7919ULL, in.p, in.v);
   if (model_.controller == ControllerKind::kCh3)
     ch3_init(model_.ch3, state_.ctrl, in.p,
              static_cast<double>(rates_.control_every) * model_.rates.dt);
@@ -72,17 +73,33 @@ void SingleLiftSim::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) 
 void SingleLiftSim::sense_and_control() {
   const long k = state_.tick;
   const double dt = model_.rates.dt;
-  if (k % rates_.sensor_every == 0) {
-    // Perfect sensors: position/velocity, load angles and rates, load-cell tension.
+  const bool sensor_tick = k % rates_.sensor_every == 0;
+  if (sensor_tick || !model_.sensors.perfect) {
+    // The agent's sensors: perfect ones on the sensor grid, modelled ones every tick (their own
+    // rates and delays). Position and velocity come from its navigation estimate.
+    const SingleLiftOutputs o = outputs();
+    PlatformTruth x;
+    x.p = o.p;
+    x.v = o.v;
+    x.a = o.a;
+    x.R = quat_of(state_.x).toRotationMatrix();
+    x.omega_b = state_.x.segment<3>(14);
+    x.wire_n = (o.p_L - o.p).normalized();
+    x.tension = o.tension;
+    state_.agent.sense(state_.t, x);
+  }
+  if (sensor_tick) {
+    // Load angles and rates from the (ideal) encoders, tension from the load cell.
+    const VehicleMeasurement& me = state_.agent.measurement();
     SingleLiftMeasurement& m = state_.meas;
     m.t = state_.t;
-    m.p = state_.x.segment<3>(0);
-    m.v = state_.x.segment<3>(3);
+    m.p = me.p;
+    m.v = me.v;
     m.phi_L = state_.x(6);
     m.theta_L = state_.x(7);
     m.dphi_L = state_.x(8);
     m.dtheta_L = state_.x(9);
-    m.tension = outputs().tension;
+    m.tension = me.tension;
   }
   if (k % rates_.control_every == 0) {
     const double dtc = static_cast<double>(rates_.control_every) * dt;
@@ -181,6 +198,9 @@ std::vector<std::string> SingleLiftSim::columns() {
     vec(n);
   for (const char* n : {"uav1.ctrl.alpha45.phi", "uav1.ctrl.alpha45.theta", "uav1.ctrl.gain"})
     c.push_back(n);
+  vec("uav1.nav.p");
+  vec("uav1.nav.v");
+  c.push_back("uav1.nav.fix");
   return c;
 }
 
@@ -224,6 +244,10 @@ void SingleLiftSim::log_row(double* row) const {
   row[i++] = c.bs.alpha45.x();
   row[i++] = c.bs.alpha45.y();
   row[i++] = c.gain;
+  const VehicleMeasurement& me = state_.agent.measurement();
+  put(me.p);
+  put(me.v);
+  row[i++] = static_cast<double>(me.fix);
 }
 
 }  // namespace slung

@@ -67,6 +67,27 @@ double best_lag(const std::vector<double>& t, const Col3& p, const Col3& r) {
 
 }  // namespace
 
+// Navigation error of each agent: RMS and maximum of |nav.p - p| over the run.
+static void nav_metrics(const Series& s, std::size_t n_uav, Metrics& out) {
+  double worst = 0;
+  for (std::size_t k = 0; k < n_uav; ++k) {
+    const std::string u = "uav" + std::to_string(k + 1);
+    if (!s.has(u + ".nav.p.x")) continue;
+    const Col3 p(s, u + ".p"), q(s, u + ".nav.p");
+    double sq = 0, mx = 0;
+    const std::size_t n = p.x->size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = p.dist(i, q, i);
+      sq += d * d;
+      mx = std::max(mx, d);
+    }
+    out[u + "_nav_error_rms_m"] = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+    out[u + "_nav_error_max_m"] = mx;
+    worst = std::max(worst, mx);
+  }
+  out["nav_error_max_m"] = worst;
+}
+
 Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   Metrics m;
   const auto& t = s["t"];
@@ -166,6 +187,7 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   double tmax = 0;
   for (double x : s["cable1.tension"]) tmax = std::max(tmax, x);
   m["tension_max_n"] = tmax;
+  nav_metrics(s, 1, m);
   return m;
 }
 
@@ -195,6 +217,30 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
   }
   out["link_error_max_last10s_m"] = worst_last;
   out["link_error_max_after5s_m"] = worst_all;
+  // RMS over every link and sample after 5 s (the transit, for raw vs fused navigation).
+  double sq = 0;
+  std::size_t n_sq = 0;
+  for (std::size_t e = 0; e < nl; ++e) {
+    const auto& err = s["link" + std::to_string(e + 1) + ".error"];
+    for (std::size_t i = 0; i < n; ++i)
+      if (t[i] >= 5.0) sq += err[i] * err[i], ++n_sq;
+  }
+  out["link_error_rms_after5s_m"] = n_sq ? std::sqrt(sq / static_cast<double>(n_sq)) : 0.0;
+  // Scheduled radio outages: the peak link error from the start of each outage until 2 s after
+  // it ends (the formation recovering from the stale neighbour states).
+  if (!m.links.links.empty() && !m.links.links[0].outages.empty()) {
+    double peak = 0, before = 0;
+    for (const LinkOutage& o : m.links.links[0].outages)
+      for (std::size_t e = 0; e < nl; ++e) {
+        const auto& err = s["link" + std::to_string(e + 1) + ".error"];
+        for (std::size_t i = 0; i < n; ++i) {
+          if (t[i] >= o.start && t[i] <= o.end + 2.0) peak = std::max(peak, err[i]);
+          if (t[i] >= o.start - 2.0 && t[i] < o.start) before = std::max(before, err[i]);
+        }
+      }
+    out["link_error_max_outage_m"] = peak;
+    out["link_error_max_before_outage_m"] = before;
+  }
   // Estimates (delta or theta_hat) against the true disturbance on each vehicle (cable force
   // at the load cell + drag), both averaged over the last 10 s.
   const std::string est = d1 ? ".ctrl.delta" : ".ctrl.theta_hat";
@@ -380,6 +426,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
   if (m.controller == MbControllerKind::kPassivity) passivity_metrics(s, m, out);
   if (m.controller == MbControllerKind::kKinematic) kinematic_metrics(s, m, out);
   if (m.controller == MbControllerKind::kPathFollowing) path_following_metrics(s, m, out);
+  nav_metrics(s, m.uavs.size(), out);
   return out;
 }
 

@@ -189,6 +189,21 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
           {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
     }
     j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
+    // Radio statistics per directed link (uavA->uavB).
+    const Network& net = sim.state().net;
+    j["links"] = json::object();
+    for (std::size_t i = 0; i < net.params().links.size(); ++i) {
+      const LinkParams& lp = net.params().links[i];
+      const LinkStats& st = net.stats(static_cast<int>(i));
+      j["links"]["uav" + std::to_string(lp.from + 1) + "->uav" + std::to_string(lp.to + 1)] = {
+          {"sent", st.sent},
+          {"delivered", st.delivered},
+          {"dropped", st.dropped()},
+          {"dropped_loss", st.dropped_loss},
+          {"dropped_outage", st.dropped_outage},
+          {"dropped_overflow", st.dropped_overflow},
+          {"mean_latency_s", st.mean_latency()}};
+    }
     if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
     log.commit();
     res.ok = res.error.empty();

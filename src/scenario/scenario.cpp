@@ -7,6 +7,8 @@
 #include <map>
 #include <numbers>
 
+#include "scenario/platform_scenario.hpp"
+
 namespace slung::scenario {
 
 namespace {
@@ -162,11 +164,12 @@ void read_controller(Section c, SingleLiftModel& m) {
   c.finish();
 }
 
-void read_sensors_and_log(Section& root, SimRates& r) {
+// The sensor grid of the perfect profile, and the scenario-wide on-board sensors.
+void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs) {
   Section sens = root.child("sensors");
   r.sensor_period = sens.number("period", 0.01, positive());
   check_period(sens, "period", r.sensor_period, r.dt);
-  sens.choice("profile", "perfect", {"perfect"});
+  read_vehicle_sensors(sens, vs, r.dt);
   sens.finish();
 }
 
@@ -211,7 +214,7 @@ void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   load.finish();
 
   read_wind(root.child("wind"), m.wind);
-  read_sensors_and_log(root, m.rates);
+  read_sensors_and_log(root, m.rates, m.sensors);
   read_controller(root.child("controller"), m);
   read_log(root, m.rates);
 }
@@ -444,6 +447,7 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
   if (uavs.size() > 64)
     root.fail("uavs", fmt::format("at most 64 multirotors (got {})", uavs.size()));
   std::map<std::string, int> body_of;
+  std::vector<Section> uav_sensors;
   for (std::size_t k = 0; k < uavs.size(); ++k) {
     Section& u = uavs[k];
     MbUav uav;
@@ -453,6 +457,7 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
     uav.force = u.vec3("force", Eigen::Vector3d(0, 0, -uav.params.mass * 9.81));
     uav.force_amplitude = u.vec3("force_sine_amplitude", Eigen::Vector3d::Zero());
     uav.force_frequency = u.number("force_sine_hz", 0.0, non_negative());
+    uav_sensors.push_back(u.child("sensors"));
     w.initial.push_back(
         read_initial(u.child("initial"), Eigen::Vector3d(2.0 * static_cast<double>(k), 0, -10)));
     u.finish();
@@ -529,7 +534,15 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
     w.initially_slack.push_back(slack);
   }
   read_wind(root.child("wind"), w.wind);
-  read_sensors_and_log(root, w.rates);
+  VehicleSensorParams all;
+  read_sensors_and_log(root, w.rates, all);
+  for (Section& s : uav_sensors) {
+    VehicleSensorParams v = all;
+    read_vehicle_sensors(s, v, w.rates.dt);
+    s.finish();
+    w.sensors.push_back(v);
+  }
+  w.links = read_links(root.child("links"), static_cast<int>(w.uavs.size()));
   Section ctl = root.child("controller");
   const std::string type = ctl.choice(
       "type", "none", {"none", "cancel_constraint", "passivity", "kinematic", "path_following"});

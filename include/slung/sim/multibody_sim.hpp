@@ -14,6 +14,8 @@
 #include "slung/control/path_following.hpp"
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
+#include "slung/platform/links.hpp"
+#include "slung/sim/agent.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/scheduler.hpp"
 
@@ -57,6 +59,10 @@ struct MultibodySimModel {
   PassivityParams passivity;           // for kPassivity; graph vertices are uav indices
   KinematicParams kinematic;           // for kKinematic; vehicle k hangs on cable k
   PathFollowingParams path_following;  // for kPathFollowing; graph vertices are uav indices
+  // The on-board platform: each vehicle's sensors and navigation (default perfect), and the
+  // radio network between the vehicles (node k = uav k+1; default instant).
+  std::vector<VehicleSensorParams> sensors;
+  NetworkParams links = NetworkParams::instant(1);
 };
 
 struct MultibodySimState {
@@ -76,7 +82,7 @@ struct MultibodySimState {
   // Chapter 7 controllers: per-vehicle states, the mission velocity, link measurements.
   std::vector<PassivityVehicleState> pv;
   MissionState mission;
-  std::vector<Vec3> z, z_dot, z_d;
+  std::vector<Vec3> z_d;  // desired link vectors
   // Chapter 5 controllers: per-vehicle states and the IMU acceleration samples.
   std::vector<KinematicVehicleState> kv;
   std::vector<Vec3> acc_meas;
@@ -85,6 +91,14 @@ struct MultibodySimState {
   std::vector<PathFollowingState> pf;
   std::vector<double> pf_gamma, pf_gamma_dot;
   std::vector<std::vector<double>> pf_nb_gamma, pf_nb_gamma_dot;
+  // Agents (sensors + navigation) and the radio: what each vehicle last heard from each other
+  // vehicle (row u, column j: flat index u n + j), and its own view of the graph edges.
+  std::vector<VehicleAgent> agents;
+  Network net;
+  std::vector<Inbox> inbox;
+  std::vector<Vec3> heard_p, heard_v;
+  std::vector<double> heard_gamma, heard_gamma_dot, heard_t;
+  std::vector<std::vector<Vec3>> z_view, z_dot_view;
 };
 
 class MultibodySim {
@@ -110,6 +124,8 @@ class MultibodySim {
 
  private:
   void sense_and_control();
+  // Empties each vehicle's inbox into what it has heard (messages due by now).
+  void receive();
   // Cable force on multirotor u: scale_tension x tensions + scale_impulse x snap impulses.
   void cable_force_now(int u, double scale_tension, double scale_impulse, Vec3& f) const;
   MultibodySimModel model_;

@@ -1,6 +1,7 @@
 // Single-lift world: the Kane plant (3.29) with a 6-dof multirotor attitude and its autopilot,
-// wind and drag, perfect sensors, the Chapter 3 controller, composed by a multi-rate scheduler.
-// Model (immutable) / State (explicit) / outputs are separate; step() does not allocate.
+// wind and drag, the on-board sensors and navigation (agent), the Chapter 3 controller, composed by
+// a multi-rate scheduler. Model (immutable) / State (explicit) / outputs are separate; step() does
+// not allocate.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include "slung/dynamics/kane_single_lift.hpp"
 #include "slung/dynamics/multirotor.hpp"
 #include "slung/dynamics/wind.hpp"
+#include "slung/sim/agent.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/scheduler.hpp"
 
@@ -39,6 +41,7 @@ struct SingleLiftModel {
   ControllerKind controller = ControllerKind::kCh3;
   Ch3ControllerParams ch3;
   Eigen::Vector3d open_loop_force = Eigen::Vector3d::Zero();  // for kNone (N, {n})
+  VehicleSensorParams sensors;  // the multirotor's on-board sensors and navigation
 };
 
 // Plant state vector: [p(3), v(3), ph, th, ph', th', q(w,x,y,z), omega_b(3)].
@@ -53,6 +56,7 @@ struct SingleLiftState {
   Eigen::Vector3d F_cmd = Eigen::Vector3d::Zero();
   SingleLiftMeasurement meas;
   Ch3ControllerState ctrl;
+  VehicleAgent agent;  // sensors + navigation: what the controller sees of p and v
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
 };

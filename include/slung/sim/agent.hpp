@@ -1,0 +1,67 @@
+// The on-board side of one vehicle (thesis Ch. 2: DUNE tasks on each multirotor): its sensors
+// and navigation. Every tick the world hands the agent the truth its sensors look at; the
+// agent turns it into the samples its controller may use (RTK GNSS, IMU, attitude telemetry,
+// load cell) and a navigation estimate (raw delayed GNSS or the Ch. 9 IMU/GNSS fusion). The
+// controller of the vehicle sees only VehicleMeasurement and its inbox, never the truth.
+// With the `perfect` profile the measurement is the truth of the current tick (the simulator's
+// earlier behaviour, bit for bit). Frames {n} NED, {b} body; SI units. No allocation after init.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "slung/platform/navigation.hpp"
+#include "slung/platform/sensors.hpp"
+
+namespace slung {
+
+struct VehicleSensorParams {
+  bool perfect = true;  // truth at every tick (no noise, no delay)
+  GnssParams gnss;
+  ImuParams imu;
+  TelemetryParams telemetry;
+  LoadCellParams load_cell;
+  NavParams nav;
+};
+
+// Empty when every sensor timing is valid for the physics step dt, else why not.
+std::string validate(const VehicleSensorParams& p, double dt);
+
+// What the vehicle's controller knows at one instant.
+struct VehicleMeasurement {
+  double t = 0.0;
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero();  // navigation estimate ({n}, m, m/s)
+  Vec3 acc = Vec3::Zero();                  // kinematic acceleration from the IMU ({n}, m/s^2)
+  Vec3 euler = Vec3::Zero();                // attitude (roll, pitch, yaw), rad
+  double tension = 0.0;                     // load cell (N)
+  double tension_scale = 1.0;               // measured / true tension (noise on a force vector)
+  GnssFix fix = GnssFix::kFix;              // fix type of the last GNSS sample used
+  double gnss_age = 0.0;                    // t - t_meas of the last GNSS sample (s)
+};
+
+class VehicleAgent {
+ public:
+  void init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
+            const Vec3& v0);
+  // Every physics tick, before the controllers run.
+  void sense(double t, const PlatformTruth& truth);
+  const VehicleMeasurement& measurement() const { return m_; }
+  const VehicleSensorParams& params() const { return p_; }
+  long gnss_samples() const { return gnss_count_; }
+
+ private:
+  VehicleSensorParams p_;
+  GnssReceiver gnss_;
+  Imu imu_;
+  Telemetry telemetry_;
+  LoadCell load_cell_;
+  Navigation nav_;
+  VehicleMeasurement m_;
+  GnssSample last_gnss_;
+  Vec3 f_b_ = Vec3::Zero();
+  bool have_gnss_ = false;
+  long gnss_count_ = 0;
+  double g_ = 9.81;
+};
+
+}  // namespace slung

@@ -1,0 +1,77 @@
+#include "slung/sim/agent.hpp"
+
+namespace slung {
+
+std::string validate(const VehicleSensorParams& p, double dt) {
+  if (p.perfect) return {};
+  for (const std::string& e : {validate(p.gnss, dt), validate(p.imu, dt), validate(p.telemetry, dt),
+                               validate(p.load_cell, dt), validate(p.nav)})
+    if (!e.empty()) return e;
+  if (p.nav.history <= p.gnss.latency + p.gnss.period)
+    return "nav.history must exceed the GNSS latency plus its period";
+  return {};
+}
+
+void VehicleAgent::init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
+                        const Vec3& v0) {
+  p_ = p;
+  g_ = p.imu.g;
+  m_ = VehicleMeasurement{};
+  m_.p = p0;
+  m_.v = v0;
+  have_gnss_ = false;
+  gnss_count_ = 0;
+  if (p.perfect) return;
+  // One stream per sensor, from the vehicle's seed.
+  gnss_.init(p.gnss, dt, seed * 8 + 1);
+  imu_.init(p.imu, dt, seed * 8 + 2);
+  telemetry_.init(p.telemetry, dt, seed * 8 + 3);
+  load_cell_.init(p.load_cell, dt, seed * 8 + 4);
+  NavParams np = p.nav;
+  np.imu_period = p.imu.period > 0 ? p.imu.period : dt;
+  nav_.init(np, p0, v0);
+}
+
+void VehicleAgent::sense(double t, const PlatformTruth& x) {
+  m_.t = t;
+  if (p_.perfect) {
+    m_.p = x.p;
+    m_.v = x.v;
+    m_.acc = x.a;
+    m_.euler = euler_zyx(x.R);
+    m_.tension = x.tension;
+    m_.tension_scale = 1.0;
+    return;
+  }
+  TelemetrySample ts;
+  if (telemetry_.step(t, x, ts)) m_.euler = ts.euler;
+  // The IMU is rotated to {n} with the attitude the vehicle knows (its telemetry).
+  const Mat3 R = rotation_zyx(m_.euler.x(), m_.euler.y(), m_.euler.z());
+  ImuSample is;
+  if (imu_.step(t, x, is)) {
+    nav_.imu(is.t_meas, is.f_b, R);
+    f_b_ = is.f_b;
+    m_.acc = R * is.f_b + g_ * Vec3::UnitZ();
+  }
+  GnssSample gs;
+  if (gnss_.step(t, x, gs)) {
+    nav_.gnss(gs);
+    last_gnss_ = gs;
+    have_gnss_ = true;
+    ++gnss_count_;
+  }
+  LoadCellSample ls;
+  if (load_cell_.step(t, x, ls)) {
+    m_.tension = ls.tension;
+    m_.tension_scale = x.tension > 1e-9 ? ls.tension / x.tension : 1.0;
+  }
+  const NavEstimate e = nav_.estimate(t);
+  m_.p = e.p;
+  m_.v = e.v;
+  if (p_.nav.mode == NavMode::kFused && e.valid)
+    m_.acc = R * (f_b_ - e.accel_bias) + g_ * Vec3::UnitZ();
+  m_.fix = have_gnss_ ? last_gnss_.fix : GnssFix::kLost;
+  m_.gnss_age = have_gnss_ ? t - last_gnss_.t_meas : t;
+}
+
+}  // namespace slung

@@ -1,0 +1,133 @@
+#include "scenario/platform_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace slung::scenario {
+
+namespace {
+
+GnssFix fix_of(const std::string& s) {
+  return s == "fix" ? GnssFix::kFix : s == "float" ? GnssFix::kFloat : GnssFix::kLost;
+}
+
+// A sensor's sample period and latency must be whole numbers of physics steps.
+void timing(Section& s, double& period, double& latency, double dt) {
+  period = s.number("period", period, non_negative());
+  latency = s.number("latency", latency, non_negative());
+  const std::string e = validate_timing(s.key_path("").c_str(), period, latency, dt);
+  if (!e.empty()) s.fail("period", e);
+}
+
+}  // namespace
+
+void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt) {
+  const std::string prof =
+      s.choice("profile", p.perfect ? "perfect" : "onboard", {"perfect", "onboard"});
+  p.perfect = prof == "perfect";
+  Section g = s.child("gnss");
+  timing(g, p.gnss.period, p.gnss.latency, dt);
+  p.gnss.sigma_p_fix = g.number("sigma_p_fix", p.gnss.sigma_p_fix, non_negative());
+  p.gnss.sigma_p_float = g.number("sigma_p_float", p.gnss.sigma_p_float, non_negative());
+  p.gnss.sigma_p_code = g.number("sigma_p_code", p.gnss.sigma_p_code, non_negative());
+  p.gnss.code_bias_sigma = g.vec3("code_bias_sigma", p.gnss.code_bias_sigma, non_negative());
+  p.gnss.code_bias_tau = g.number("code_bias_tau", p.gnss.code_bias_tau, positive());
+  p.gnss.sigma_v_rtk = g.number("sigma_v_rtk", p.gnss.sigma_v_rtk, non_negative());
+  p.gnss.sigma_v_code = g.number("sigma_v_code", p.gnss.sigma_v_code, non_negative());
+  p.gnss.default_fix = fix_of(g.choice("fix", "fix", {"fix", "float", "lost"}));
+  std::vector<Section> iv = g.list("intervals");
+  if (!iv.empty()) p.gnss.intervals.clear();
+  for (Section& i : iv) {
+    GnssFixInterval f;
+    f.start = i.number("start", 0.0, non_negative());
+    f.end = i.number("end", f.start, non_negative());
+    if (f.end < f.start)
+      i.fail("end", fmt::format("must be >= start = {} (got {})", f.start, f.end));
+    f.fix = fix_of(i.choice("fix", "lost", {"fix", "float", "lost"}));
+    i.finish();
+    p.gnss.intervals.push_back(f);
+  }
+  g.finish();
+  Section im = s.child("imu");
+  timing(im, p.imu.period, p.imu.latency, dt);
+  p.imu.accel_sigma = im.number("accel_sigma", p.imu.accel_sigma, non_negative());
+  p.imu.accel_bias_rw = im.number("accel_bias_rw", p.imu.accel_bias_rw, non_negative());
+  p.imu.gyro_sigma = im.number("gyro_sigma", p.imu.gyro_sigma, non_negative());
+  p.imu.gyro_bias_rw = im.number("gyro_bias_rw", p.imu.gyro_bias_rw, non_negative());
+  im.finish();
+  Section tm = s.child("telemetry");
+  timing(tm, p.telemetry.period, p.telemetry.latency, dt);
+  p.telemetry.sigma_att = tm.number("sigma_att", p.telemetry.sigma_att, non_negative());
+  p.telemetry.sigma_v = tm.number("sigma_v", p.telemetry.sigma_v, non_negative());
+  tm.finish();
+  Section lc = s.child("load_cell");
+  timing(lc, p.load_cell.period, p.load_cell.latency, dt);
+  p.load_cell.sigma = lc.number("sigma", p.load_cell.sigma, non_negative());
+  p.load_cell.bias0 = lc.number("bias0", p.load_cell.bias0);
+  p.load_cell.bias_rw = lc.number("bias_rw", p.load_cell.bias_rw, non_negative());
+  p.load_cell.resolution = lc.number("resolution", p.load_cell.resolution, non_negative());
+  lc.finish();
+  Section nv = s.child("nav");
+  p.nav.mode =
+      nv.choice("mode", p.nav.mode == NavMode::kRaw ? "raw" : "fused", {"raw", "fused"}) == "raw"
+          ? NavMode::kRaw
+          : NavMode::kFused;
+  p.nav.estimate_bias = nv.boolean("estimate_bias", p.nav.estimate_bias);
+  p.nav.accel_extra = nv.number("accel_extra", p.nav.accel_extra, non_negative());
+  p.nav.history =
+      nv.number("history", std::max(p.nav.history, p.gnss.latency + 3 * p.gnss.period), positive());
+  nv.finish();
+  // The filter assumes the receiver's and the IMU's noise levels (measurement sigmas > 0).
+  p.nav.accel_sigma = std::max(p.imu.accel_sigma, 1e-3);
+  p.nav.accel_bias_rw = p.imu.accel_bias_rw;
+  p.nav.sigma_p_fix = std::max(p.gnss.sigma_p_fix, 1e-3);
+  p.nav.sigma_p_float = std::max(p.gnss.sigma_p_float, 1e-3);
+  for (int k = 0; k < 3; ++k)
+    p.nav.sigma_p_code(k) =
+        std::max(std::hypot(p.gnss.code_bias_sigma(k), p.gnss.sigma_p_code), 1e-3);
+  p.nav.sigma_v_rtk = std::max(p.gnss.sigma_v_rtk, 1e-3);
+  p.nav.sigma_v_code = std::max(p.gnss.sigma_v_code, 1e-3);
+  const std::string e = validate(p, dt);
+  if (!e.empty()) s.fail("profile", e);
+}
+
+NetworkParams read_links(Section s, int n) {
+  const std::string type = s.choice("type", "instant", {"instant", "radio"});
+  if (type == "instant") {
+    s.finish();
+    return NetworkParams::instant(n);
+  }
+  LinkParams proto;
+  proto.latency = s.number("latency", 0.02, non_negative());
+  proto.loss = s.number("loss", 0.0, in_range(0.0, 1.0));
+  const double slot = s.number("slot", 0.0, non_negative());
+  const double queue = static_cast<double>(s.integer("queue", 64, 1, 100000));
+  struct Out {
+    LinkOutage o;
+    int from = -1, to = -1;
+  };
+  std::vector<Out> outs;
+  for (Section o : s.list("outages")) {
+    Out x;
+    x.o.start = o.number("start", 0.0, non_negative());
+    x.o.end = o.number("end", x.o.start, non_negative());
+    if (x.o.end < x.o.start)
+      o.fail("end", fmt::format("must be >= start = {} (got {})", x.o.start, x.o.end));
+    x.from = static_cast<int>(o.integer("from", 0, 0, n)) - 1;  // 0: every vehicle
+    x.to = static_cast<int>(o.integer("to", 0, 0, n)) - 1;
+    o.finish();
+    outs.push_back(x);
+  }
+  s.finish();
+  NetworkParams p = NetworkParams::full_mesh(n, proto, slot);
+  p.queue_capacity = static_cast<std::size_t>(queue);
+  for (LinkParams& l : p.links)
+    for (const Out& x : outs)
+      if ((x.from < 0 || x.from == l.from) && (x.to < 0 || x.to == l.to)) l.outages.push_back(x.o);
+  const std::string e = validate(p);
+  if (!e.empty()) s.fail("type", e);
+  return p;
+}
+
+}  // namespace slung::scenario
