@@ -11,6 +11,7 @@ import fs from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import { makeCh8Fixture } from './make_ch8_fixture.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -128,6 +129,8 @@ const runs = {
   damped: runScenario('ch3_step_damped', 'ch3_step_damped'),
   mb: runScenario('ch7_design2', 'ch7_design2'),
   long: runScenario('ch3_figure8', 'ch3_figure8'),
+  // Chapter 8 (net recovery): a synthetic run folder until `model: recovery` scenarios exist.
+  ch8: makeCh8Fixture(path.join(runsDir, 'ch8_fixture')).dir,
 };
 const reports = path.join(scratch, 'reports');
 fs.mkdirSync(reports, { recursive: true });
@@ -136,6 +139,7 @@ const rep = {
   mb: path.join(reports, 'multibody.html'),
   overlay: path.join(reports, 'overlay.html'),
   long: path.join(reports, 'decimated.html'),
+  ch8: path.join(reports, 'recovery.html'),
 };
 const genTime = {};
 function report(args) {
@@ -149,6 +153,7 @@ await check('slung report writes the reports (default and --out paths)', () => {
   genTime.mb = report([runs.mb, '--out', rep.mb]);
   genTime.overlay = report([runs.step, runs.damped, '--out', rep.overlay]);
   genTime.long = report([runs.long, '--out', rep.long]);
+  genTime.ch8 = report([runs.ch8, '--out', rep.ch8]);
   for (const f of Object.values(rep)) expect(fs.statSync(f).size > 100000, `${f} too small`);
   const html = fs.readFileSync(rep.single, 'utf8');
   expect(!/<script[^>]+src=|<link[^>]+href=/i.test(html), 'the report loads an external file');
@@ -393,6 +398,187 @@ const nDamped = keptRows(logDamped.rows).rows;
     expectSeries(panels, 'tracking', [['|uav1.p − ref.p|', rows]]);
     await S(page, () => window.__slung.setTime(20));
     await page.screenshot({ path: path.join(shots, 'decimated.png') });
+    expect(!problems.length, problems.join('; '));
+  });
+  await page.close();
+}
+
+// Chapter 8: net recovery (synthetic fixture, tests/browser/make_ch8_fixture.mjs).
+{
+  const log = readLog(runs.ch8);
+  const summary = JSON.parse(fs.readFileSync(path.join(runs.ch8, 'summary.json'), 'utf8'));
+  const n = keptRows(log.rows).rows;
+  const rw = summary.runway;
+  const hd = (rw.heading_deg * Math.PI) / 180;
+  const along = [Math.cos(hd), Math.sin(hd)];
+  const tCatch = summary.events.find((e) => e.kind === 'catch').t;
+  const { page, problems } = await open(rep.ch8);
+  const dist = (a, b) => Math.hypot(a.x - b.x, a.y - b.y, a.z - b.z);
+  const near = (a, b, tol, what) => expect(dist(a, b) < tol,
+    `${what}: drawn ${JSON.stringify(a)}, want ${JSON.stringify(b)}`);
+  const logged = (body, t) => ({ x: interp(log, `${body}.p.x`, t), y: interp(log, `${body}.p.y`, t),
+    z: interp(log, `${body}.p.z`, t) });
+
+  await check('Ch. 8 report opens offline, starts in the runway view and draws it', async () => {
+    const info = await S(page, () => ({ webgl: window.__slung.webgl, runs: window.__slung.runs,
+      cam: window.__slung.camera().mode }));
+    expect(info.webgl, 'WebGL did not start');
+    expect(info.runs[0].name === 'ch8_fixture' && info.runs[0].rows === n, 'wrong run or rows');
+    expect(info.cam === 'runway', `initial camera ${info.cam}, want runway`);
+    const cams = await page.locator('button.cam').allTextContents();
+    expect(cams.includes('runway') && cams.includes('cross-track'), `camera buttons: ${cams}`);
+    await S(page, (t) => window.__slung.setTime(t), tCatch - 3);
+    const st = await S(page, () => window.__slung.canvasStats());
+    expect(st.nonBackground > 0.05 && st.colors > 20,
+      `canvas looks blank: ${(st.nonBackground * 100).toFixed(1)} % drawn, ${st.colors} colours`);
+    await page.locator('.stage').screenshot({ path: path.join(shots, 'ch8_runway.png') });
+    expect(!problems.length, problems.join('; '));
+  });
+
+  await check('Ch. 8 default panels: cross-track, relative, along, modes, tensions', async () => {
+    const panels = await S(page, () => window.__slung.panels());
+    const ids = panels.map((p) => p.id).join(',');
+    expect(ids === 'cross_y,cross_z,relative,along,mode,tension', `panels: ${ids}`);
+    for (const c of ['y', 'z']) {
+      expectSeries(panels, `cross_${c}`, [[`fw.cross.${c}`, n], [`net.cross.${c}`, n],
+        [`ref.cross.${c}`, n]]);
+      const half = rw.fence[c === 'y' ? 'width_m' : 'height_m'] / 2;
+      const p = panels.find((x) => x.id === `cross_${c}`);
+      const ys = p.hlines.filter((l) => l.label === 'fence').map((l) => l.y).sort((a, b) => a - b);
+      expect(ys.join() === [-half, half].join(), `cross_${c} fence lines at ${ys}, want ±${half}`);
+      expect(p.y[0] < -half && p.y[1] > half, `cross_${c}: the fence is out of view ${p.y}`);
+      expect(p.series[1].dash && p.series[2].dash, `cross_${c}: net/ref not dashed`);
+    }
+    expectSeries(panels, 'relative', [['fw − net, y', n], ['fw − net, z', n],
+      ['margin to the net edge', n]]);
+    const rel = panels.find((x) => x.id === 'relative');
+    expect(rel.hlines.some((l) => l.y === summary.net.width_m / 2) &&
+      rel.hlines.some((l) => l.y === -summary.net.height_m / 2), 'net edges from summary.net');
+    expectSeries(panels, 'along', [['fw.along', n], ['net.along', n], ['distance net − fw', n]]);
+    const rc = panels.find((x) => x.id === 'along').hlines
+      .find((l) => l.label === 'recovery point');
+    const rcWant = (rw.recovery_point[0] - rw.origin[0]) * along[0] +
+      (rw.recovery_point[1] - rw.origin[1]) * along[1];
+    expect(rc && Math.abs(rc.y - rcWant) < 1e-6,
+      `recovery point line ${rc && rc.y}, want ${rcWant}`);
+    expectSeries(panels, 'mode', [['sup.mode', n]]);
+    const mode = panels.find((x) => x.id === 'mode');
+    expect(mode.series[0].stepped, 'sup.mode is not drawn as steps');
+    expect(JSON.stringify(mode.yticks) === JSON.stringify(summary.enums['sup.mode']),
+      `mode axis labels ${mode.yticks}`);
+    expect(mode.markers.length === summary.events.length &&
+      mode.markers.some((m) => m.kind === 'catch' && m.t === tCatch) &&
+      mode.markers.some((m) => m.kind === 'fault'),
+    `event markers ${JSON.stringify(mode.markers)}`);
+    expectSeries(panels, 'tension', [['cable1.tension', n], ['cable2.tension', n]]);
+    const ten = panels.find((x) => x.id === 'tension');
+    expect(ten.axes.join('|') === 'tension (N)|kgf', `tension axes ${ten.axes}`);
+    const drawn = await page.locator('#panels section.panel canvas').count();
+    expect(drawn === panels.length, `${drawn} plot canvases for ${panels.length} panels`);
+    await page.locator('#panels').screenshot({ path: path.join(shots, 'ch8_panels.png') });
+  });
+
+  await check('Ch. 8 scene: net, fixed-wing, runway, fence and recovery point', async () => {
+    const rwi = await S(page, () => window.__slung.runwayInfo());
+    expect(rwi, 'no runway drawn');
+    near(rwi.origin, { x: rw.origin[0], y: rw.origin[1], z: rw.origin[2] }, 1e-3, 'runway origin');
+    expect(Math.abs(rwi.heading_deg - rw.heading_deg) < 1e-6, `heading ${rwi.heading_deg}`);
+    const L = rw.length_m;
+    near(rwi.fence.centre, { x: rw.origin[0] + along[0] * L / 2, y: rw.origin[1] + along[1] * L / 2,
+      z: rw.origin[2] }, 1e-3, 'fence centre');
+    expect(rwi.fence.length_m === L && rwi.fence.width_m === rw.fence.width_m &&
+      rwi.fence.height_m === rw.fence.height_m, `fence ${JSON.stringify(rwi.fence)}`);
+    const [rx, ry, rz] = rw.recovery_point;
+    near(rwi.recovery, { x: rx, y: ry, z: rz }, 1e-3, 'recovery point');
+    const t = 10;
+    await S(page, (x) => window.__slung.setTime(x), t);
+    const net = await S(page, () => window.__slung.bodyInfo('net'));
+    const fw = await S(page, () => window.__slung.bodyInfo('fw'));
+    expect(net && net.kind === 'net' && fw && fw.kind === 'fixed-wing',
+      `bodies: ${net && net.kind}, ${fw && fw.kind}`);
+    near(net.p, logged('net', t), 0.01, 'net centre');
+    near(fw.p, logged('fw', t), 0.01, 'fixed-wing');
+    // The rectangle: width_m x height_m, centred on net.p, its top edge the cable ends.
+    const [c0, c1, c2, c3] = net.corners;
+    const { width_m: W, height_m: H } = summary.net;
+    expect(Math.abs(dist(c0, c1) - W) < 1e-3 && Math.abs(dist(c1, c2) - H) < 1e-3 &&
+      Math.abs(dist(c0, c2) - Math.hypot(W, H)) < 1e-3,
+    `net corners ${JSON.stringify(net.corners)}`);
+    const mid = { x: (c0.x + c2.x) / 2, y: (c0.y + c2.y) / 2, z: (c0.z + c2.z) / 2 };
+    near(mid, net.p, 1e-3, 'net rectangle centre');
+    for (const [k, c] of [[1, c0], [2, c1]]) {
+      near(c, { x: interp(log, `cable${k}.b.x`, t), y: interp(log, `cable${k}.b.y`, t),
+        z: interp(log, `cable${k}.b.z`, t) }, 0.02, `net top corner ${k} vs cable${k}.b`);
+    }
+    // The fixed-wing's nose along its logged velocity (its attitude comes from the log).
+    const v = ['x', 'y', 'z'].map((c) => interp(log, `fw.v.${c}`, t));
+    const sp = Math.hypot(...v);
+    const cos = (fw.forward.x * v[0] + fw.forward.y * v[1] + fw.forward.z * v[2]) / sp;
+    expect(cos > Math.cos((3 * Math.PI) / 180), `fixed-wing nose ${JSON.stringify(fw.forward)} ` +
+      `vs velocity ${v}`);
+  });
+
+  await check('Ch. 8 scrubbing moves the net and the fixed-wing', async () => {
+    await page.locator('#scrub').scrollIntoViewIfNeeded();
+    const box = await page.locator('#scrub').boundingBox();
+    const at = async (frac) => {
+      await page.mouse.click(box.x + box.width * frac, box.y + box.height / 2);
+      await page.waitForTimeout(100);
+      return S(page, () => ({ t: window.__slung.time(), net: window.__slung.bodyInfo('net'),
+        fw: window.__slung.bodyInfo('fw'), hud: document.querySelector('.hud').textContent }));
+    };
+    const a = await at(0.2);
+    const b = await at(0.7);
+    expect(a.t < tCatch - 5 && b.t > tCatch - 3 && b.t < tCatch, `times ${a.t} ${b.t}`);
+    for (const s of [a, b]) {
+      near(s.net.p, logged('net', s.t), 0.01, `net at t=${s.t.toFixed(3)}`);
+      near(s.fw.p, logged('fw', s.t), 0.01, `fixed-wing at t=${s.t.toFixed(3)}`);
+    }
+    expect(dist(a.fw.p, b.fw.p) > 50, `fixed-wing hardly moved: ${dist(a.fw.p, b.fw.p)} m`);
+    expect(dist(a.net.p, b.net.p) > 5, `net hardly moved: ${dist(a.net.p, b.net.p)} m`);
+    expect(dist(a.net.corners[0], b.net.corners[0]) > 5, 'the net rectangle did not move');
+    const c = await at(0.95);
+    expect(/return, fixed-wing caught/.test(c.hud), `HUD after the catch: ${c.hud}`);
+    expect(dist(c.fw.p, c.net.p) < 1, `caught fixed-wing ${dist(c.fw.p, c.net.p)} m from the net`);
+  });
+
+  await check('Ch. 8 cross-track camera: along the runway from behind the net', async () => {
+    const t = tCatch - 1;
+    await S(page, (x) => window.__slung.setTime(x), t);
+    await page.click('button.cam[data-cam="cross"]');
+    const cam = await S(page, () => window.__slung.camera());
+    expect(cam.mode === 'cross', `mode ${cam.mode}`);
+    expect(await page.locator('button.cam[data-cam="cross"].active').count() === 1,
+      'cross-track button not active');
+    // Looking back along the runway (against the flight direction), nearly level.
+    const hz = Math.hypot(cam.direction.x, cam.direction.y);
+    const back = -(cam.direction.x * along[0] + cam.direction.y * along[1]) / hz;
+    expect(back > 0.999 && Math.abs(cam.direction.z) < 0.2,
+      `view direction ${JSON.stringify(cam.direction)}`);
+    // Behind the net: further down the runway than the net, on the centre line.
+    const net = logged('net', t);
+    const rel = [cam.position.x - net.x, cam.position.y - net.y];
+    const ahead = rel[0] * along[0] + rel[1] * along[1];
+    const side = -rel[0] * along[1] + rel[1] * along[0];
+    const crossY = interp(log, 'net.cross.y', t);
+    expect(ahead > 5 && Math.abs(side + crossY) < 0.5, `camera ${ahead} m ahead, ${side} m aside`);
+    // The net and the incoming fixed-wing are in view, the net near the centre.
+    const s = cam.screen;
+    expect(s.net.inFront && Math.abs(s.net.x) < 0.5 && Math.abs(s.net.y) < 0.5,
+      `net on screen at ${JSON.stringify(s.net)}`);
+    expect(s.fw.inFront && Math.abs(s.fw.x) < 1 && Math.abs(s.fw.y) < 1,
+      `fixed-wing on screen at ${JSON.stringify(s.fw)}`);
+    const st = await S(page, () => window.__slung.canvasStats());
+    expect(st.nonBackground > 0.05 && st.colors > 20, 'cross-track view is blank');
+    // The camera follows the net down the runway.
+    await S(page, (x) => window.__slung.setTime(x), t + 2);
+    const cam2 = await S(page, () => window.__slung.camera());
+    const moved = (cam2.position.x - cam.position.x) * along[0] +
+      (cam2.position.y - cam.position.y) * along[1];
+    expect(moved > 2, `cross-track camera did not follow the net: ${moved} m`);
+    await S(page, (x) => window.__slung.setTime(x), t);
+    await page.locator('.stage').screenshot({ path: path.join(shots, 'ch8_cross_track.png') });
+    await page.screenshot({ path: path.join(shots, 'ch8.png'), fullPage: true });
     expect(!problems.length, problems.join('; '));
   });
   await page.close();

@@ -166,8 +166,15 @@ function start() {
   const speed = h('select', { id: 'speed', title: 'Replay speed' },
     [0.1, 0.25, 0.5, 1, 2, 5, 10].map((s) =>
       h('option', { value: s, selected: s === 1 ? '' : null }, `${s}×`)));
-  const camBtns = ['overview', 'follow', 'top', 'side'].map((m) =>
-    h('button', { class: 'cam', 'data-cam': m }, m));
+  // Chapter 8 runs (a virtual runway in summary.json) add the runway and cross-track views.
+  const hasRunway = runs.some((r) => r.summary.runway && Array.isArray(r.summary.runway.origin));
+  const camModes = ['overview', 'follow', 'top', 'side', ...(hasRunway ? ['runway', 'cross'] : [])];
+  const camNames = { cross: 'cross-track' };
+  const camTitles = { runway: 'The virtual runway, fence and recovery point',
+    cross: 'Cross-track view (Figure 8.12): from behind the net, looking back along the runway ' +
+      'at the incoming fixed-wing' };
+  const camBtns = camModes.map((m) =>
+    h('button', { class: 'cam', 'data-cam': m, title: camTitles[m] }, camNames[m] || m));
 
   const panelsEl = h('div', { class: 'grid', id: 'panels' });
   const customEl = h('div', { class: 'grid', id: 'custom' });
@@ -257,8 +264,12 @@ function start() {
       const loc = r.locate(t);
       const mode = r.has('sup.mode') ? r.nearest('sup.mode', loc) : null;
       const names = (r.summary.enums || {})['sup.mode'];
+      const caught = r.has('fw.caught') && r.nearest('fw.caught', loc) > 0.5;
       if (mode !== null && Number.isFinite(mode)) {
-        parts.push(`${r.label}: ${names && names[mode] !== undefined ? names[mode] : mode}`);
+        parts.push(`${r.label}: ${names && names[mode] !== undefined ? names[mode] : mode}` +
+          `${caught ? ', fixed-wing caught' : ''}`);
+      } else if (caught) {
+        parts.push(`${r.label}: fixed-wing caught`);
       }
     }
     hud.textContent = `t = ${t.toFixed(2)} s${parts.length ? ` · ${parts.join(' · ')}` : ''}`;
@@ -315,6 +326,9 @@ function start() {
     playing: () => clock.playing,
     setCamera,
     bodyPosition: (name, run = 0) => replay.bodyPosition(name, run),
+    bodyInfo: (name, run = 0) => replay.bodyInfo(name, run),
+    runwayInfo: (run = 0) => replay.runwayInfo(run),
+    camera: () => replay.cameraInfo(),
     canvasStats: () => replay.canvasStats(),
     panels: () => plots.info(),
   };

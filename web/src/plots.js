@@ -3,10 +3,17 @@
 import uPlot from 'uplot';
 import { welch, sampleRate } from './psd.js';
 import { fmtNum } from './data.js';
+import { runwayOf, netSizeOf } from './scene.js';
 
 const SERIES_COLORS = ['#1f6fd1', '#e08a00', '#2a9d4b', '#d8432e', '#8e44ad', '#17a2b8',
   '#8c564b', '#e377c2', '#7f7f7f'];
 const DASHED = [7, 4];
+const DASHDOT = [9, 3, 2, 3];
+const G0 = 9.80665; // standard gravity: N per kgf
+
+// Event kinds (LOGS.md) and their marker colours in the mode timeline.
+const EVENT_COLORS = { mode: '#7f7f7f', catch: '#1a9c3a', miss: '#e08a00', fault: '#d8432e',
+  abort: '#8b0000' };
 
 function range(a) {
   let lo = Infinity;
@@ -95,7 +102,7 @@ const SPECS = {
     },
   },
   tension: {
-    title: 'Cable tensions', ylabel: 'tension (N)',
+    title: 'Cable tensions', ylabel: 'tension (N)', kgf: true,
     build: (run) => indexed(run, /^cable\d+$/).filter((e) => run.has(`${e}.tension`))
       .map((e, k) => ({ label: `${e}.tension`, y: run.col(`${e}.tension`), ci: k })),
   },
@@ -141,15 +148,104 @@ const SPECS = {
     build: (run) => indexed(run, /^link\d+$/).filter((e) => run.has(`${e}.distance`))
       .map((e, k) => ({ label: `${e}.distance`, y: run.col(`${e}.distance`), ci: k })),
   },
+  // Chapter 8: net recovery of a fixed-wing. Figure 8.17 style: fixed-wing solid, net dashed,
+  // tracking-generator output dash-dotted; fence limits (summary.json runway.fence) as lines.
+  cross_y: crossSpec('y', 'Cross-track y: fixed-wing, net, reference (Figure 8.17)',
+    'y_p (m, right)', 'width_m'),
+  cross_z: crossSpec('z', 'Cross-track z: fixed-wing, net, reference', 'z_p (m, down)',
+    'height_m'),
+  relative: {
+    title: 'Fixed-wing relative to the net, cross-track (Figure 8.16)', ylabel: 'offset (m)',
+    build: (run) => {
+      if (!['fw.cross.y', 'fw.cross.z', 'net.cross.y', 'net.cross.z'].every((c) => run.has(c))) {
+        return [];
+      }
+      const { width, height } = netSizeOf(run);
+      const dy = diff(run.col('fw.cross.y'), run.col('net.cross.y'));
+      const dz = diff(run.col('fw.cross.z'), run.col('net.cross.z'));
+      const margin = dy.map((v, i) => (v === null || dz[i] === null ? null
+        : Math.min(width / 2 - Math.abs(v), height / 2 - Math.abs(dz[i]))));
+      return [{ label: 'fw − net, y', y: dy, ci: 0 }, { label: 'fw − net, z', y: dz, ci: 1 },
+        { label: 'margin to the net edge', y: margin, ci: 2, dashed: true }];
+    },
+    hlines: (run) => {
+      if (!run.has('net.cross.y')) return [];
+      const { width, height } = netSizeOf(run);
+      return [{ y: width / 2, label: 'net edge y' }, { y: -width / 2, label: 'net edge y' },
+        { y: height / 2, label: 'net edge z', color: '#e08a00' },
+        { y: -height / 2, label: 'net edge z', color: '#e08a00' }];
+    },
+  },
+  along: {
+    title: 'Along-track position: fixed-wing and net', ylabel: 'x_p (m)',
+    build: (run) => {
+      const out = [];
+      if (run.has('fw.along')) out.push({ label: 'fw.along', y: run.col('fw.along'), ci: 0 });
+      if (run.has('net.along')) {
+        out.push({ label: 'net.along', y: run.col('net.along'), ci: 3, dashed: true });
+      }
+      if (run.has('fw.along') && run.has('net.along')) {
+        out.push({ label: 'distance net − fw', y: diff(run.col('net.along'), run.col('fw.along')),
+          ci: 2 });
+      }
+      return out;
+    },
+    hlines: (run) => {
+      const rw = runwayOf(run);
+      return rw && rw.recoveryAlong !== null && run.has('net.along')
+        ? [{ y: rw.recoveryAlong, label: 'recovery point', color: '#1a9c3a' }] : [];
+    },
+  },
+  mode: {
+    title: 'Supervisor mode and events', ylabel: 'sup.mode', kind: 'time', modeAxis: true,
+    markers: true,
+    build: (run) => (run.has('sup.mode')
+      ? [{ label: 'sup.mode', y: run.col('sup.mode'), ci: 0, stepped: true }] : []),
+  },
 };
+
+function diff(a, b) {
+  return a.map((v, i) => (v === null || b[i] === null || v === undefined || b[i] === undefined
+    ? null : v - b[i]));
+}
+
+function crossSpec(c, title, ylabel, fenceKey) {
+  return {
+    title, ylabel,
+    build: (run) => {
+      const out = [];
+      if (run.has(`fw.cross.${c}`)) {
+        out.push({ label: `fw.cross.${c}`, y: run.col(`fw.cross.${c}`), ci: 0 });
+      }
+      if (run.has(`net.cross.${c}`)) {
+        out.push({ label: `net.cross.${c}`, y: run.col(`net.cross.${c}`), ci: 3, dashed: true });
+      }
+      if (run.has(`ref.cross.${c}`)) {
+        out.push({ label: `ref.cross.${c}`, y: run.col(`ref.cross.${c}`), ci: 2, dashdot: true });
+      }
+      return out;
+    },
+    hlines: (run) => {
+      const f = ((run.summary.runway || {}).fence || {})[fenceKey];
+      return f > 0 ? [{ y: f / 2, label: 'fence' }, { y: -f / 2, label: 'fence' }] : [];
+    },
+  };
+}
 
 const SINGLE_LIFT = ['distance', 'position', 'tracking', 'wind', 'angles', 'psd', 'tension'];
 const MULTIBODY = ['tension', 'formation_angles', 'link_error', 'estimates', 'link_distance'];
+const RECOVERY = ['cross_y', 'cross_z', 'relative', 'along', 'mode', 'tension'];
+
+// A Chapter 8 run: it logs the net or the fixed-wing.
+export function isRecovery(run) {
+  return run.raw.columns.some((c) => c.startsWith('net.') || c.startsWith('fw.'));
+}
 
 export function defaultPanelIds(runs) {
   const fams = new Set(runs.map((r) => r.family));
   const ids = [];
   const add = (list) => list.forEach((id) => { if (!ids.includes(id)) ids.push(id); });
+  if (runs.some(isRecovery)) add(RECOVERY);
   if (fams.has('single_lift')) add(SINGLE_LIFT);
   if (fams.has('multibody')) add(MULTIBODY);
   if (!ids.length) add([...SINGLE_LIFT, ...MULTIBODY]);
@@ -186,6 +282,9 @@ export class Plots {
     const tables = [];
     const meta = [];
     const notes = [];
+    const hlines = [];
+    const markers = [];
+    let modeNames = null;
     for (const run of this.runs) {
       const series = spec.build(run);
       if (!series.length) continue;
@@ -197,7 +296,19 @@ export class Plots {
         meta.push({ label: multi ? `${run.label}: ${s.label}` : s.label, run: run.index,
           stroke: multi ? shade(run.color, s.ci || 0)
             : SERIES_COLORS[(s.ci || 0) % SERIES_COLORS.length],
-          dash: s.dashed ? DASHED : undefined });
+          dash: s.dashed ? DASHED : s.dashdot ? DASHDOT : undefined, stepped: !!s.stepped });
+      }
+      if (spec.hlines) {
+        for (const l of spec.hlines(run)) {
+          if (!hlines.some((x) => x.y === l.y && x.label === l.label)) hlines.push(l);
+        }
+      }
+      if (spec.modeAxis && !modeNames) modeNames = (run.summary.enums || {})['sup.mode'] || null;
+      if (spec.markers) {
+        for (const ev of run.summary.events || []) {
+          if (typeof ev.t !== 'number') continue;
+          markers.push({ t: ev.t, kind: ev.kind, what: ev.what, run: run.index });
+        }
       }
     }
     if (!meta.length) return null;
@@ -233,12 +344,46 @@ export class Plots {
     el.appendChild(target);
     container.insertBefore(el, before);
 
-    const panel = { id: spec.id, title: spec.title, kind, el, meta, data, u: null, line: null };
+    const panel = { id: spec.id, title: spec.title, kind, el, meta, data, u: null, line: null,
+      hlines, markers, modeNames };
     const self = this;
+    // Y scale: PSDs on a log axis; the mode timeline on its enum values; limits kept in view.
+    let yScale = {};
+    let nModes = 0;
+    if (kind === 'psd') {
+      yScale = { distr: 3 };
+    } else if (spec.modeAxis) {
+      let top = 0;
+      for (let k = 1; k < data.length; k++) for (const v of data[k]) if (v > top) top = v;
+      nModes = Math.max(modeNames ? modeNames.length : 0, Math.round(top) + 1, 1);
+      yScale = { range: () => [-0.5, nModes - 0.5] };
+    } else if (hlines.length) {
+      const lo0 = Math.min(...hlines.map((l) => l.y));
+      const hi0 = Math.max(...hlines.map((l) => l.y));
+      yScale = { range: (u, min, max) => {
+        const lo = Math.min(min ?? lo0, lo0);
+        const hi = Math.max(max ?? hi0, hi0);
+        const pad = (hi - lo) * 0.06 || 1;
+        return [lo - pad, hi + pad];
+      } };
+    }
+    const scales = { x: { time: false }, y: yScale };
+    const extraAxes = [];
+    if (spec.kgf) {
+      scales.kgf = { from: 'y', range: (u, min, max) => [min / G0, max / G0] };
+      extraAxes.push({ scale: 'kgf', side: 1, label: 'kgf', labelSize: 20, size: 52,
+        grid: { show: false }, values: (u, vals) => vals.map((v) => fmtNum(v, 3)) });
+    }
+    const modeAxis = spec.modeAxis ? {
+      size: 84,
+      splits: () => Array.from({ length: nModes }, (_, k) => k),
+      values: (u, vals) => vals.map((v) => (modeNames && modeNames[v] !== undefined
+        ? modeNames[v] : String(v))),
+    } : {};
     const opts = {
       width: Math.max(target.clientWidth, 300),
       height: 230,
-      scales: { x: { time: false }, y: kind === 'psd' ? { distr: 3 } : {} },
+      scales,
       axes: [
         { label: kind === 'psd' ? 'frequency (Hz)' : 't (s)', labelSize: 20, size: 40 },
         { label: spec.ylabel || '', labelSize: 20, size: 62,
@@ -246,13 +391,17 @@ export class Plots {
           grid: kind === 'psd' ? { filter: decadeSplits } : undefined,
           ticks: kind === 'psd' ? { filter: decadeSplits } : undefined,
           values: (u, vals) => vals.map((v) => (v === null ? '' : kind === 'psd'
-            ? `1e${Math.round(Math.log10(v))}` : fmtNum(v, 3))) },
+            ? `1e${Math.round(Math.log10(v))}` : fmtNum(v, 3))),
+          ...modeAxis },
+        ...extraAxes,
       ],
       series: [
         { label: kind === 'psd' ? 'f' : 't', value: (u, v) => (v === null ? '' : fmtNum(v, 5)) },
-        ...meta.map((m) => ({ label: m.label, stroke: m.stroke, width: 1.4, dash: m.dash,
-          spanGaps: true, points: { show: false },
-          value: (u, v) => (v === null || v === undefined ? '—' : fmtNum(v, 4)) })),
+        ...meta.map((m) => ({ label: m.label, stroke: m.stroke, width: m.stepped ? 1.8 : 1.4,
+          dash: m.dash, spanGaps: true, points: { show: false },
+          paths: m.stepped ? uPlot.paths.stepped({ align: 1 }) : undefined,
+          value: (u, v) => (v === null || v === undefined ? '—' : modeNames &&
+            modeNames[v] !== undefined ? modeNames[v] : fmtNum(v, 4)) })),
       ],
       cursor: kind === 'time'
         ? { sync: { key: this.sync.key, setSeries: false }, drag: { x: true, y: false } }
@@ -264,7 +413,7 @@ export class Plots {
           if (kind === 'time' && !self.syncing && !panel.creating) self.shareRange(u);
           self.placeLine(panel);
         }],
-        draw: kind === 'time' ? [(u) => self.drawEvents(u)] : [],
+        draw: kind === 'time' ? [(u) => self.drawEvents(u, panel)] : [],
         setSize: [() => self.placeLine(panel)],
       },
     };
@@ -340,9 +489,14 @@ export class Plots {
     });
   }
 
-  drawEvents(u) {
+  drawEvents(u, panel) {
     const ctx = u.ctx;
     const { top, height } = u.bbox;
+    if (panel && panel.hlines.length) this.drawLimits(u, panel.hlines);
+    if (panel && panel.markers.length) {
+      this.drawMarkers(u, panel.markers);
+      return;
+    }
     ctx.save();
     ctx.lineWidth = 1;
     ctx.setLineDash([4, 4]);
@@ -358,6 +512,70 @@ export class Plots {
         ctx.moveTo(x, top);
         ctx.lineTo(x, top + height);
         ctx.stroke();
+      }
+    }
+    ctx.restore();
+  }
+
+  // Horizontal limit lines (fence, net edges, recovery point) with their labels.
+  drawLimits(u, lines) {
+    const ctx = u.ctx;
+    const { left, width } = u.bbox;
+    const px = u.pxRatio || 1;
+    ctx.save();
+    ctx.lineWidth = 1.2 * px;
+    ctx.setLineDash([6 * px, 4 * px]);
+    ctx.font = `${11 * px}px sans-serif`;
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'bottom';
+    for (const l of lines) {
+      const y = Math.round(u.valToPos(l.y, 'y', true));
+      ctx.strokeStyle = l.color || '#c89600';
+      ctx.fillStyle = ctx.strokeStyle;
+      ctx.beginPath();
+      ctx.moveTo(left, y);
+      ctx.lineTo(left + width, y);
+      ctx.stroke();
+      ctx.fillText(l.label, left + width - 4 * px, y - 2 * px);
+    }
+    ctx.restore();
+  }
+
+  // Event markers of the mode timeline: a line and a labelled triangle per event, by kind.
+  drawMarkers(u, markers) {
+    const ctx = u.ctx;
+    const { top, height, left, width } = u.bbox;
+    const px = u.pxRatio || 1;
+    ctx.save();
+    ctx.font = `${11 * px}px sans-serif`;
+    ctx.textBaseline = 'top';
+    let row = 0;
+    for (const m of markers) {
+      const x = Math.round(u.valToPos(m.t, 'x', true));
+      if (x < left || x > left + width) continue;
+      const c = EVENT_COLORS[m.kind] || '#555555';
+      ctx.strokeStyle = c;
+      ctx.fillStyle = c;
+      ctx.globalAlpha = m.kind === 'mode' ? 0.45 : 0.9;
+      ctx.lineWidth = px;
+      ctx.setLineDash(m.kind === 'mode' ? [3 * px, 3 * px] : []);
+      ctx.beginPath();
+      ctx.moveTo(x, top);
+      ctx.lineTo(x, top + height);
+      ctx.stroke();
+      if (m.kind !== 'mode') {
+        ctx.globalAlpha = 1;
+        const s = 5 * px;
+        ctx.beginPath();
+        ctx.moveTo(x - s, top);
+        ctx.lineTo(x + s, top);
+        ctx.lineTo(x, top + 1.6 * s);
+        ctx.closePath();
+        ctx.fill();
+        const text = m.what ? `${m.kind}: ${m.what}` : m.kind;
+        ctx.textAlign = x > left + width * 0.7 ? 'right' : 'left';
+        ctx.fillText(text, x + (ctx.textAlign === 'left' ? 4 : -4) * px,
+          top + 2 * s + (row++ % 3) * 13 * px);
       }
     }
     ctx.restore();
@@ -383,7 +601,13 @@ export class Plots {
   info() {
     return [...this.panels.values()].map((p) => ({
       id: p.id, title: p.title, kind: p.kind, x: [p.u.scales.x.min, p.u.scales.x.max],
-      series: p.meta.map((m) => ({ label: m.label, run: m.run, points: m.points })),
+      y: [p.u.scales.y.min, p.u.scales.y.max],
+      series: p.meta.map((m) => ({ label: m.label, run: m.run, points: m.points,
+        stepped: m.stepped, dash: m.dash || null })),
+      axes: p.u.axes.slice(1).map((a) => a.label || ''),
+      hlines: p.hlines.map((l) => ({ y: l.y, label: l.label })),
+      markers: p.markers.map((m) => ({ t: m.t, kind: m.kind, run: m.run })),
+      yticks: p.modeNames ? p.u.axes[1]._values || null : null,
     }));
   }
 }

@@ -115,6 +115,158 @@ function positions(run, base) {
   return out;
 }
 
+// The virtual runway of summary.json (Chapter 8), or null: frame {p} with x along the runway
+// from `origin` at `heading_deg`, y cross-track to the right, z down.
+export function runwayOf(run) {
+  const r = run.summary && run.summary.runway;
+  if (!r || !Array.isArray(r.origin) || r.origin.length !== 3 || !r.origin.every(Number.isFinite)) {
+    return null;
+  }
+  const h = ((Number(r.heading_deg) || 0) * Math.PI) / 180;
+  const fence = r.fence || {};
+  const rp = Array.isArray(r.recovery_point) && r.recovery_point.length === 3 &&
+    r.recovery_point.every(Number.isFinite) ? r.recovery_point : null;
+  const rw = { origin: r.origin, heading: h, c: Math.cos(h), s: Math.sin(h),
+    length: r.length_m > 0 ? r.length_m : 0,
+    width: fence.width_m > 0 ? fence.width_m : 0, height: fence.height_m > 0 ? fence.height_m : 0,
+    recovery: rp };
+  // NED of a {p} point, and the along-track coordinate of a NED point.
+  rw.toNed = (x, y, z) => [r.origin[0] + rw.c * x - rw.s * y, r.origin[1] + rw.s * x + rw.c * y,
+    r.origin[2] + z];
+  rw.along = (n, e) => rw.c * (n - r.origin[0]) + rw.s * (e - r.origin[1]);
+  rw.recoveryAlong = rp ? rw.along(rp[0], rp[1]) : null;
+  if (!(rw.length > 0)) rw.length = Math.max(rw.recoveryAlong || 0, 1) * 1.5;
+  return rw;
+}
+
+// Net size from summary.json ("net": {"width_m", "height_m"}); the thesis' 5 x 3 m otherwise.
+export function netSizeOf(run) {
+  const n = (run.summary && run.summary.net) || {};
+  return { width: n.width_m > 0 ? n.width_m : 5, height: n.height_m > 0 ? n.height_m : 3 };
+}
+
+// The net: a rectangle in the body y-z plane (width along body y, height along body z, normal
+// body x, centred on net.p, as in net_from_pose), translucent with a mesh pattern and a border.
+function netModel(color, width, height) {
+  const g = new THREE.Group();
+  const plane = new THREE.Mesh(new THREE.PlaneGeometry(width, height),
+    new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.22, side: THREE.DoubleSide,
+      depthWrite: false }));
+  plane.rotation.y = Math.PI / 2; // plane normal -> body x (three x)
+  g.add(plane);
+  const pts = [];
+  const cell = 0.5;
+  const w2 = width / 2;
+  const h2 = height / 2;
+  for (let z = -w2; z <= w2 + 1e-9; z += cell) pts.push(0, -h2, z, 0, h2, z);
+  for (let y = -h2; y <= h2 + 1e-9; y += cell) pts.push(0, y, -w2, 0, y, w2);
+  const geom = new THREE.BufferGeometry();
+  geom.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+  g.add(new THREE.LineSegments(geom, new THREE.LineBasicMaterial({ color: 0x333a44,
+    transparent: true, opacity: 0.55 })));
+  const border = lineOf([0, h2, -w2, 0, h2, w2, 0, -h2, w2, 0, -h2, -w2, 0, h2, -w2], color);
+  g.add(border);
+  // Body-frame corners (three), for tests: top-left, top-right, bottom-right, bottom-left.
+  g.userData.corners = [[0, h2, -w2], [0, h2, w2], [0, -h2, w2], [0, -h2, -w2]];
+  return g;
+}
+
+// A fixed-wing, forward = +x, right = +z, up = +y (three body frame), `span` wide.
+function fixedWing(color, span) {
+  const g = new THREE.Group();
+  const mat = new THREE.MeshStandardMaterial({ color, roughness: 0.5, metalness: 0.1 });
+  const dark = new THREE.MeshStandardMaterial({ color: 0x333a44, roughness: 0.6 });
+  const len = span * 0.6;
+  const fus = new THREE.Mesh(new THREE.CylinderGeometry(span * 0.035, span * 0.025, len, 12), mat);
+  fus.rotation.z = -Math.PI / 2;
+  g.add(fus);
+  const wing = new THREE.Mesh(new THREE.BoxGeometry(span * 0.16, span * 0.015, span), mat);
+  wing.position.set(span * 0.05, span * 0.01, 0);
+  g.add(wing);
+  const tail = new THREE.Mesh(new THREE.BoxGeometry(span * 0.09, span * 0.012, span * 0.32), dark);
+  tail.position.set(-len / 2 + span * 0.04, 0, 0);
+  g.add(tail);
+  const fin = new THREE.Mesh(new THREE.BoxGeometry(span * 0.09, span * 0.13, span * 0.012), dark);
+  fin.position.set(-len / 2 + span * 0.04, span * 0.065, 0);
+  g.add(fin);
+  const nose = new THREE.Mesh(new THREE.ConeGeometry(span * 0.035, span * 0.1, 12),
+    new THREE.MeshStandardMaterial({ color: 0xe02020, roughness: 0.4 }));
+  nose.rotation.z = -Math.PI / 2;
+  nose.position.set(len / 2 + span * 0.05, 0, 0);
+  g.add(nose);
+  return g;
+}
+
+// Runway strip, fence box and recovery point (Figure 8.12), in a group placed at the runway
+// origin and turned to its heading: local three x = along-track, z = cross-track (right),
+// y = up.
+function runwayModel(rw, groundY, span) {
+  const g = new THREE.Group();
+  g.name = 'runway';
+  const o = nedToThree(...rw.origin);
+  g.position.copy(o);
+  g.rotation.y = -rw.heading;
+  const L = rw.length;
+  // Centre line at the runway altitude, dashed.
+  const centre = lineOf([0, 0, 0, L, 0, 0], 0x444444, { dashed: true, dash: Math.max(L / 80, 0.5),
+    opacity: 0.8 });
+  g.add(centre);
+  // The strip on the ground below, as wide as the fence (or the net when there is no fence).
+  const sw = rw.width || 5;
+  const strip = new THREE.Mesh(new THREE.PlaneGeometry(L, sw), new THREE.MeshBasicMaterial({
+    color: 0x8a939c, transparent: true, opacity: 0.3, side: THREE.DoubleSide, depthWrite: false }));
+  strip.rotation.x = -Math.PI / 2;
+  strip.position.set(L / 2, groundY - o.y + 0.02, 0);
+  strip.name = 'strip';
+  g.add(strip);
+  if (rw.width > 0 && rw.height > 0) {
+    const fence = new THREE.Group();
+    fence.name = 'fence';
+    const box = new THREE.BoxGeometry(L, rw.height, rw.width);
+    fence.add(new THREE.Mesh(box, new THREE.MeshBasicMaterial({ color: 0xe0b000,
+      transparent: true, opacity: 0.07, side: THREE.DoubleSide, depthWrite: false })));
+    fence.add(new THREE.LineSegments(new THREE.EdgesGeometry(box), new THREE.LineBasicMaterial({
+      color: 0xc89600, transparent: true, opacity: 0.9 })));
+    fence.position.set(L / 2, 0, 0);
+    g.add(fence);
+    g.userData.fence = fence;
+    // The fence's cross-track section, carried along with the net (the yellow rectangle of
+    // Figure 8.12's cross-track view).
+    const w2 = rw.width / 2;
+    const h2 = rw.height / 2;
+    const section = lineOf([0, h2, -w2, 0, h2, w2, 0, -h2, w2, 0, -h2, -w2, 0, h2, -w2], 0xc89600);
+    section.name = 'fence-section';
+    g.add(section);
+    g.userData.section = section;
+  }
+  if (rw.recovery) {
+    // Green cross-track frame at the recovery point (the fence's section), and a ring on it.
+    const rec = new THREE.Group();
+    rec.name = 'recovery';
+    rec.position.copy(nedToThree(...rw.recovery)).sub(o)
+      .applyAxisAngle(new THREE.Vector3(0, 1, 0), rw.heading);
+    const w2 = (rw.width || 5) / 2;
+    const h2 = (rw.height || 3) / 2;
+    rec.add(lineOf([0, h2, -w2, 0, h2, w2, 0, -h2, w2, 0, -h2, -w2, 0, h2, -w2], 0x1a9c3a));
+    rec.add(lineOf([0, 0, -w2, 0, 0, w2], 0x1a9c3a, { opacity: 0.7 }));
+    rec.add(lineOf([0, -h2, 0, 0, h2, 0], 0x1a9c3a, { opacity: 0.7 }));
+    const ring = new THREE.Mesh(new THREE.TorusGeometry(Math.max(span * 0.35, 0.4),
+      Math.max(span * 0.05, 0.05), 8, 32), new THREE.MeshBasicMaterial({ color: 0x1a9c3a }));
+    ring.rotation.y = Math.PI / 2;
+    rec.add(ring);
+    g.add(rec);
+    g.userData.recovery = rec;
+  }
+  return g;
+}
+
+// Roll, pitch, yaw of a body flying along v (NED), wings level.
+function attitudeFromVelocity(vx, vy, vz) {
+  const h = Math.hypot(vx, vy);
+  if (!(h > 1e-6) && !(Math.abs(vz) > 1e-6)) return null;
+  return [0, Math.atan2(-vz, h), Math.atan2(vy, vx)];
+}
+
 export class Replay {
   constructor(container, runs) {
     this.container = container;
@@ -153,7 +305,9 @@ export class Replay {
     this.resize();
     new ResizeObserver(() => this.resize()).observe(container);
     // A long mission makes the bodies specks in the overview: follow them instead.
-    this.setCamera(this.size > 40 ? 'follow' : 'overview');
+    this.runways = this.runs.map((r) => runwayOf(r));
+    this.hasRunway = this.runways.some(Boolean);
+    this.setCamera(this.hasRunway ? 'runway' : this.size > 40 ? 'follow' : 'overview');
   }
 
   // Scene bounds and a body size that stays visible but does not overlap neighbours.
@@ -167,6 +321,16 @@ export class Replay {
         for (let i = 0; i < x.length; i++) {
           if (Number.isFinite(x[i]) && Number.isFinite(y[i]) && Number.isFinite(z[i])) {
             box.expandByPoint(nedToThree(x[i], y[i], z[i], v));
+          }
+        }
+      }
+      const rw = runwayOf(run);
+      if (rw) {
+        const y = rw.width / 2;
+        const z = rw.height / 2;
+        for (const x of [0, rw.length]) {
+          for (const [py, pz] of [[-y, -z], [y, z]]) {
+            box.expandByPoint(nedToThree(...rw.toNed(x, py, pz), v));
           }
         }
       }
@@ -205,6 +369,7 @@ export class Replay {
       Math.round(this.center.z / step) * step);
     this.scene.add(grid);
     this.gridStep = step;
+    this.groundY = groundY;
     // North / east / up arrows on the ground at the NED origin, or at the scene's south-west
     // corner when the origin is far away.
     const near = Math.abs(this.center.x) < extent / 2 && Math.abs(this.center.z) < extent / 2;
@@ -213,11 +378,13 @@ export class Replay {
     const len = step * 2;
     const axes = [[new THREE.Vector3(1, 0, 0), 0xd03030, 'N'], [new THREE.Vector3(0, 0, 1),
       0x2a9d4b, 'E'], [new THREE.Vector3(0, 1, 0), 0x3060d0, 'Up']];
+    this.axes = new THREE.Group();
+    this.scene.add(this.axes);
     for (const [dir, col, text] of axes) {
-      this.scene.add(new THREE.ArrowHelper(dir, o, len, col, len * 0.2, len * 0.1));
+      this.axes.add(new THREE.ArrowHelper(dir, o, len, col, len * 0.2, len * 0.1));
       const s = label(text, `#${col.toString(16).padStart(6, '0')}`, len * 0.3);
       s.position.copy(o).addScaledVector(dir, len * 1.25);
-      this.scene.add(s);
+      this.axes.add(s);
     }
   }
 
@@ -234,7 +401,13 @@ export class Replay {
       const group = new THREE.Group();
       this.scene.add(group);
       const color = new THREE.Color(run.color);
-      const view = { run, group, bodies: [], cables: [], trails: [], ref: null };
+      const view = { run, group, bodies: [], cables: [], trails: [], ref: null, runway: null };
+      const rw = runwayOf(run);
+      if (rw) {
+        view.runway = runwayModel(rw, this.groundY, span);
+        view.rw = rw;
+        group.add(view.runway);
+      }
       if (run.hasVec('ref.p')) {
         const path = lineOf(positions(run, 'ref.p'), 0x555555,
           { dashed: true, dash: span * 0.6, opacity: 0.8 });
@@ -257,16 +430,32 @@ export class Replay {
           obj = run.has('load.att.roll')
             ? new THREE.Mesh(new THREE.BoxGeometry(span * 0.6, span * 0.35, span * 0.6), mat)
             : new THREE.Mesh(new THREE.SphereGeometry(span * 0.28, 24, 16), mat);
+        } else if (e === 'net') {
+          const ns = netSizeOf(run);
+          obj = netModel(color.clone().lerp(new THREE.Color(0x000000), 0.15), ns.width, ns.height);
+          obj.userData.kind = 'net';
+        } else if (e === 'fw') {
+          const ws = (run.summary.bodies || {}).fw || {};
+          obj = fixedWing(color.clone().lerp(new THREE.Color(0xffffff), 0.2),
+            ws.wingspan_m > 0 ? ws.wingspan_m : 2);
+          obj.userData.kind = 'fixed-wing';
         } else {
           obj = new THREE.Mesh(new THREE.OctahedronGeometry(span * 0.3),
             new THREE.MeshStandardMaterial({ color, roughness: 0.5 }));
         }
         group.add(obj);
+        obj.name = e;
+        if (!obj.userData.kind) {
+          obj.userData.kind = isUav ? 'multirotor' : e === 'load' ? 'load' : 'body';
+        }
         const att = run.has(`${e}.att.roll`) ? e : null;
-        view.bodies.push({ name: e, obj, att });
-        if (isUav || e === 'load') {
-          const trail = lineOf(positions(run, `${e}.p`), isUav ? color : color.clone().lerp(
-            new THREE.Color(0xffffff), 0.35), { opacity: 0.9 });
+        // Without a logged attitude the fixed-wing points along its velocity.
+        const velAtt = !att && e === 'fw' && run.hasVec('fw.v');
+        view.bodies.push({ name: e, obj, att, velAtt });
+        if (isUav || e === 'load' || e === 'fw' || e === 'net') {
+          const tc = isUav || e === 'fw' ? color : e === 'net' ? new THREE.Color(0xd8432e)
+            .lerp(color, 0.25) : color.clone().lerp(new THREE.Color(0xffffff), 0.35);
+          const trail = lineOf(positions(run, `${e}.p`), tc, { opacity: 0.9 });
           trail.geometry.setDrawRange(0, 1);
           group.add(trail);
           view.trails.push(trail);
@@ -306,9 +495,19 @@ export class Replay {
         if (body.att) {
           attitudeQuaternion(run.nearest(`${e}.att.roll`, loc), run.nearest(`${e}.att.pitch`, loc),
             run.nearest(`${e}.att.yaw`, loc), body.obj.quaternion);
+        } else if (body.velAtt) {
+          const a = attitudeFromVelocity(run.at(`${e}.v.x`, loc), run.at(`${e}.v.y`, loc),
+            run.at(`${e}.v.z`, loc));
+          if (a) attitudeQuaternion(a[0], a[1], a[2], body.obj.quaternion);
         }
       }
       for (const trail of view.trails) trail.geometry.setDrawRange(0, loc.i + 1);
+      if (view.runway && view.runway.userData.section) {
+        const net = view.bodies.find((x) => x.name === 'net');
+        const n = net ? threeToNed(net.obj.position) : null;
+        const s = n && Number.isFinite(n.x) ? view.rw.along(n.x, n.y) : 0;
+        view.runway.userData.section.position.x = Math.min(Math.max(s, 0), view.rw.length);
+      }
       if (view.ref) {
         nedToThree(run.at('ref.p.x', loc), run.at('ref.p.y', loc), run.at('ref.p.z', loc),
           view.ref.position);
@@ -328,7 +527,7 @@ export class Replay {
           c.mesh.material.color);
       }
     }
-    if (this.mode === 'follow') this.follow();
+    if (this.mode === 'follow' || this.mode === 'cross') this.follow();
     this.dirty = true;
   }
 
@@ -337,12 +536,40 @@ export class Replay {
     const view = this.views.find((v) => v.group.visible) || this.views[0];
     const p = new THREE.Vector3();
     if (!view || !view.bodies.length) return p.copy(this.center);
-    for (const b of view.bodies) p.add(b.obj.position);
-    return p.multiplyScalar(1 / view.bodies.length);
+    // The fixed-wing flies far from the rest before the catch: follow the net and multirotors.
+    const bodies = view.bodies.length > 1 ? view.bodies.filter((b) => b.name !== 'fw')
+      : view.bodies;
+    for (const b of bodies) p.add(b.obj.position);
+    return p.multiplyScalar(1 / bodies.length);
+  }
+
+  // The view with a runway used by the runway cameras: the first visible one.
+  runwayView() {
+    return this.views.find((v) => v.rw && v.group.visible) || this.views.find((v) => v.rw) || null;
+  }
+
+  // Cross-track camera target: the runway centre line at the runway altitude, at the net's
+  // along-track position (or the runway origin without a net).
+  crossTarget(view) {
+    const rw = view.rw;
+    const net = view.bodies.find((b) => b.name === 'net');
+    let s = 0;
+    if (net) {
+      const n = threeToNed(net.obj.position);
+      if (Number.isFinite(n.x) && Number.isFinite(n.y)) s = rw.along(n.x, n.y);
+    }
+    return nedToThree(...rw.toNed(s, 0, 0));
   }
 
   follow() {
-    const target = this.focus();
+    let target;
+    if (this.mode === 'cross') {
+      const view = this.runwayView();
+      if (!view) return;
+      target = this.crossTarget(view);
+    } else {
+      target = this.focus();
+    }
     const delta = target.clone().sub(this.controls.target);
     this.camera.position.add(delta);
     this.controls.target.copy(target);
@@ -358,6 +585,8 @@ export class Replay {
   setCamera(mode) {
     if (!this.renderer) return;
     this.mode = mode;
+    // The N/E/Up arrows would fill the cross-track view.
+    this.axes.visible = mode !== 'cross';
     const c = this.center;
     const ext = this.box.getSize(new THREE.Vector3());
     if (mode === 'top') {
@@ -369,11 +598,37 @@ export class Replay {
       const d = this.fitDistance(Math.max(ext.x, ext.y, 2) + 2 * this.span);
       this.controls.target.copy(c);
       this.camera.position.set(c.x, c.y, c.z + d);
+    } else if ((mode === 'cross' || mode === 'runway') && this.runwayView()) {
+      const view = this.runwayView();
+      const rw = view.rw;
+      const dir = new THREE.Vector3(rw.c, 0, rw.s); // along-track, three
+      const right = new THREE.Vector3(-rw.s, 0, rw.c); // cross-track y, three
+      if (mode === 'cross') {
+        // Figure 8.12's cross-track view: from behind the net (further down the runway), looking
+        // back along it towards the incoming fixed-wing; the fence section fills the view.
+        const target = this.crossTarget(view);
+        const d = this.fitDistance(Math.max(rw.width || 10, (rw.height || 6) * 1.6, 8) * 1.1);
+        this.controls.target.copy(target);
+        this.camera.position.copy(target).addScaledVector(dir, d)
+          .add(new THREE.Vector3(0, 0.08 * d, 0));
+      } else {
+        // The whole runway from behind its start, on the left, above.
+        const L = rw.length;
+        const target = nedToThree(...rw.toNed(L * 0.45, 0, 0));
+        const d = this.fitDistance(L) * 0.75;
+        this.controls.target.copy(target);
+        this.camera.position.copy(target).addScaledVector(dir, -0.55 * d)
+          .addScaledVector(right, -0.6 * d).add(new THREE.Vector3(0, 0.35 * d, 0));
+      }
     } else if (mode === 'follow') {
       const target = this.focus();
       let spread = 0;
       const view = this.views[0];
-      for (const b of view.bodies) spread = Math.max(spread, b.obj.position.distanceTo(target));
+      for (const b of view.bodies) {
+        if (b.name !== 'fw' || view.bodies.length === 1) {
+          spread = Math.max(spread, b.obj.position.distanceTo(target));
+        }
+      }
       const d = Math.max(5 * spread, 12 * this.span, 8);
       this.controls.target.copy(target);
       this.camera.position.set(target.x - 0.7 * d, target.y + 0.45 * d, target.z + 0.55 * d);
@@ -412,6 +667,60 @@ export class Replay {
     const view = this.views[runIndex];
     const body = view && view.bodies.find((b) => b.name === name);
     return body ? threeToNed(body.obj.position) : null;
+  }
+
+  // A drawn body (for tests): kind, NED position, body x axis in NED, the net's corners in NED.
+  bodyInfo(name, runIndex = 0) {
+    if (!this.renderer) return null;
+    const view = this.views[runIndex];
+    const body = view && view.bodies.find((b) => b.name === name);
+    if (!body) return null;
+    const o = body.obj;
+    o.updateMatrixWorld(true);
+    const fwd = new THREE.Vector3(1, 0, 0).applyQuaternion(o.quaternion);
+    const out = { kind: o.userData.kind, visible: view.group.visible, p: threeToNed(o.position),
+      forward: threeToNed(fwd) };
+    if (o.userData.corners) {
+      out.corners = o.userData.corners.map((c) =>
+        threeToNed(new THREE.Vector3(...c).applyMatrix4(o.matrixWorld)));
+    }
+    return out;
+  }
+
+  // Runway objects as drawn (for tests): NED centres, sizes, heading.
+  runwayInfo(runIndex = 0) {
+    if (!this.renderer) return null;
+    const view = this.views[runIndex];
+    if (!view || !view.runway) return null;
+    const g = view.runway;
+    g.updateMatrixWorld(true);
+    const world = (o) => threeToNed(o.getWorldPosition(new THREE.Vector3()));
+    const out = { origin: world(g), heading_deg: THREE.MathUtils.radToDeg(view.rw.heading),
+      length_m: view.rw.length };
+    const f = g.userData.fence;
+    if (f) {
+      const b = f.children[0].geometry.parameters;
+      out.fence = { centre: world(f), length_m: b.width, width_m: b.depth, height_m: b.height };
+    }
+    if (g.userData.recovery) out.recovery = world(g.userData.recovery);
+    return out;
+  }
+
+  // Camera state (for tests): mode, NED position, target and unit view direction, and where
+  // bodies land on screen (normalized device coordinates, in view when |x|, |y| <= 1).
+  cameraInfo() {
+    if (!this.renderer) return null;
+    this.camera.updateMatrixWorld(true);
+    const dir = this.controls.target.clone().sub(this.camera.position).normalize();
+    const screen = {};
+    this.views.forEach((view, k) => {
+      for (const b of view.bodies) {
+        const v = b.obj.position.clone().project(this.camera);
+        screen[k ? `${b.name}#${k}` : b.name] = { x: v.x, y: v.y, inFront: v.z < 1 };
+      }
+    });
+    return { mode: this.mode, position: threeToNed(this.camera.position),
+      target: threeToNed(this.controls.target), direction: threeToNed(dir), screen };
   }
 
   // Pixel statistics of the rendered canvas (for tests): fraction differing from the
