@@ -5,7 +5,7 @@ namespace slung {
 std::string validate(const VehicleSensorParams& p, double dt) {
   if (p.perfect) return {};
   for (const std::string& e : {validate(p.gnss, dt), validate(p.imu, dt), validate(p.telemetry, dt),
-                               validate(p.load_cell, dt), validate(p.nav)})
+                               validate(p.load_cell, dt), validate(p.gimbal, dt), validate(p.nav)})
     if (!e.empty()) return e;
   if (p.nav.history <= p.gnss.latency + p.gnss.period)
     return "nav.history must exceed the GNSS latency plus its period";
@@ -21,12 +21,16 @@ void VehicleAgent::init(const VehicleSensorParams& p, double dt, std::uint64_t s
   m_.v = v0;
   have_gnss_ = false;
   gnss_count_ = 0;
+  battery_init(p.battery, battery_, p.battery_soc0);
+  m_.battery_soc = battery_.soc;
+  m_.battery_v = battery_.voltage;
   if (p.perfect) return;
   // One stream per sensor, from the vehicle's seed.
   gnss_.init(p.gnss, dt, seed * 8 + 1);
   imu_.init(p.imu, dt, seed * 8 + 2);
   telemetry_.init(p.telemetry, dt, seed * 8 + 3);
   load_cell_.init(p.load_cell, dt, seed * 8 + 4);
+  gimbal_.init(p.gimbal, dt, seed * 8 + 5);
   NavParams np = p.nav;
   np.imu_period = p.imu.period > 0 ? p.imu.period : dt;
   nav_.init(np, p0, v0);
@@ -41,14 +45,34 @@ void VehicleAgent::sense(double t, const PlatformTruth& x) {
     m_.euler = euler_zyx(x.R);
     m_.tension = x.tension;
     m_.tension_scale = 1.0;
+    m_.wire_n = x.wire_n;
+    m_.wire_t = t;
     return;
   }
-  TelemetrySample ts;
-  if (telemetry_.step(t, x, ts)) m_.euler = ts.euler;
-  // The IMU is rotated to {n} with the attitude the vehicle knows (its telemetry).
-  const Mat3 R = rotation_zyx(m_.euler.x(), m_.euler.y(), m_.euler.z());
+  // Attitude: gyro-propagated, corrected toward the (delayed, noisy) telemetry.
   ImuSample is;
-  if (imu_.step(t, x, is)) {
+  const bool imu_new = imu_.step(t, x, is);
+  if (imu_new && have_att_ && last_imu_t_ >= 0.0) {
+    const double h = is.t_meas - last_imu_t_;
+    const double w = is.omega_b.norm();
+    if (w * h > 1e-12)
+      q_att_ = (q_att_ * Quat(Eigen::AngleAxisd(w * h, is.omega_b / w))).normalized();
+  }
+  if (imu_new) last_imu_t_ = is.t_meas;
+  TelemetrySample ts;
+  if (telemetry_.step(t, x, ts)) {
+    const Quat q_tel = quat_from_euler(ts.euler.x(), ts.euler.y(), ts.euler.z());
+    q_att_ = have_att_ ? q_att_.slerp(p_.attitude_gain, q_tel).normalized() : q_tel;
+    have_att_ = true;
+  }
+  if (!have_att_) {
+    q_att_ = Quat(x.R);  // before the first telemetry sample: the attitude at power-up
+    have_att_ = true;
+  }
+  const Mat3 R = q_att_.toRotationMatrix();
+  m_.euler = euler_zyx(R);
+  // The IMU is rotated to {n} with the attitude the vehicle knows.
+  if (imu_new) {
     nav_.imu(is.t_meas, is.f_b, R);
     f_b_ = is.f_b;
     m_.acc = R * is.f_b + g_ * Vec3::UnitZ();
@@ -65,6 +89,11 @@ void VehicleAgent::sense(double t, const PlatformTruth& x) {
     m_.tension = ls.tension;
     m_.tension_scale = x.tension > 1e-9 ? ls.tension / x.tension : 1.0;
   }
+  GimbalSample es;
+  if (gimbal_.step(t, x, es)) {
+    m_.wire_n = wire_direction(R, es.angles);
+    m_.wire_t = es.t_meas;
+  }
   const NavEstimate e = nav_.estimate(t);
   m_.p = e.p;
   m_.v = e.v;
@@ -72,6 +101,12 @@ void VehicleAgent::sense(double t, const PlatformTruth& x) {
     m_.acc = R * (f_b_ - e.accel_bias) + g_ * Vec3::UnitZ();
   m_.fix = have_gnss_ ? last_gnss_.fix : GnssFix::kLost;
   m_.gnss_age = have_gnss_ ? t - last_gnss_.t_meas : t;
+}
+
+void VehicleAgent::draw(double thrust, double dt) {
+  battery_step(p_.battery, battery_, thrust, dt);
+  m_.battery_soc = battery_.soc;
+  m_.battery_v = battery_.voltage;
 }
 
 }  // namespace slung

@@ -260,9 +260,12 @@ void MultibodySim::sense_and_control() {
         in.v = me.v;
         in.a = me.acc;
         in.tension = me.tension;
-        // (5.16)-(5.17): wire angles from the relative position of vehicle and load.
-        in.wire =
-            wire_angles(mb_position(m, state_.x, uav.body) - mb_position(m, state_.x, model_.load));
+        // (5.16)-(5.17): wire angles from the direction the gimbal encoders measure (the
+        // vehicle sits a wire length against it); perfect: the true relative position.
+        in.wire = wire_angles(
+            state_.agents[u].params().perfect
+                ? Vec3(mb_position(m, state_.x, uav.body) - mb_position(m, state_.x, model_.load))
+                : Vec3(-me.wire_n * model_.mb.cables[u].length));
         F = kinematic_update(model_.kinematic, static_cast<int>(u), state_.kv[u], in, state_.t,
                              dtc);
       }
@@ -290,6 +293,7 @@ void MultibodySim::sense_and_control() {
         yaw_cmd = state_.pf[u].psi_cmd;
       }
       state_.F_cmd[u] = F;
+      state_.agents[u].draw(F.norm(), dtc);
       if (uav.autopilot.mode == AutopilotMode::kAttitude)
         state_.setpoint[u] = autopilot_setpoint(uav.autopilot, uav.params, F, yaw_cmd);
     }
@@ -408,6 +412,7 @@ std::vector<std::string> MultibodySim::columns() const {
     vec(u + "p");
     vec(u + "v");
     c.push_back(u + "fix");
+    c.push_back("uav" + std::to_string(k + 1) + ".battery.soc");
   }
   return c;
 }
@@ -516,6 +521,7 @@ void MultibodySim::log_row(double* row) {
     put(me.p);
     put(me.v);
     row[i++] = static_cast<double>(me.fix);
+    row[i++] = me.battery_soc;
   }
 }
 

@@ -1,5 +1,6 @@
 #include "slung/sim/single_lift_sim.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace slung {
@@ -95,11 +96,32 @@ void SingleLiftSim::sense_and_control() {
     m.t = state_.t;
     m.p = me.p;
     m.v = me.v;
-    m.phi_L = state_.x(6);
-    m.theta_L = state_.x(7);
-    m.dphi_L = state_.x(8);
-    m.dtheta_L = state_.x(9);
     m.tension = me.tension;
+    if (model_.sensors.perfect) {
+      m.phi_L = state_.x(6);
+      m.theta_L = state_.x(7);
+      m.dphi_L = state_.x(8);
+      m.dtheta_L = state_.x(9);
+    } else {
+      // (3.29) p_L - p = L [sin th, -sin ph cos th, cos ph cos th]: the angles of the measured
+      // wire direction; their rates by a first-order filtered difference of new encoder samples.
+      const Vec3& q = me.wire_n;
+      const Eigen::Vector2d a(std::atan2(-q.y(), q.z()), std::asin(std::clamp(q.x(), -1.0, 1.0)));
+      if (state_.enc_t < 0.0) {
+        state_.enc = a;
+        state_.enc_t = me.wire_t;
+      } else if (me.wire_t > state_.enc_t) {
+        const double h = me.wire_t - state_.enc_t;
+        const double tau = model_.sensors.wire_rate_tau;
+        state_.enc_rate += h / (tau + h) * ((a - state_.enc) / h - state_.enc_rate);
+        state_.enc = a;
+        state_.enc_t = me.wire_t;
+      }
+      m.phi_L = state_.enc.x();
+      m.theta_L = state_.enc.y();
+      m.dphi_L = state_.enc_rate.x();
+      m.dtheta_L = state_.enc_rate.y();
+    }
   }
   if (k % rates_.control_every == 0) {
     const double dtc = static_cast<double>(rates_.control_every) * dt;
@@ -110,6 +132,7 @@ void SingleLiftSim::sense_and_control() {
     const double yaw =
         model_.controller == ControllerKind::kCh3 ? model_.ch3.yaw : model_.initial.yaw;
     state_.setpoint = autopilot_setpoint(model_.autopilot, model_.uav, state_.F_cmd, yaw);
+    state_.agent.draw(state_.F_cmd.norm(), dtc);
     if (model_.autopilot.mode == AutopilotMode::kIdealForce) {
       // The ideal autopilot realizes F exactly; the attitude shown is the one that would.
       set_quat(state_.x, state_.setpoint.q_d);

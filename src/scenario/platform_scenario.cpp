@@ -60,7 +60,6 @@ void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt) {
   timing(tm, p.telemetry.period, p.telemetry.latency, dt);
   p.telemetry.sigma_att = tm.number("sigma_att", p.telemetry.sigma_att, non_negative());
   p.telemetry.sigma_v = tm.number("sigma_v", p.telemetry.sigma_v, non_negative());
-  tm.finish();
   Section lc = s.child("load_cell");
   timing(lc, p.load_cell.period, p.load_cell.latency, dt);
   p.load_cell.sigma = lc.number("sigma", p.load_cell.sigma, non_negative());
@@ -68,6 +67,14 @@ void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt) {
   p.load_cell.bias_rw = lc.number("bias_rw", p.load_cell.bias_rw, non_negative());
   p.load_cell.resolution = lc.number("resolution", p.load_cell.resolution, non_negative());
   lc.finish();
+  Section gb = s.child("gimbal");
+  timing(gb, p.gimbal.period, p.gimbal.latency, dt);
+  p.gimbal.sigma = gb.number("sigma", p.gimbal.sigma, non_negative());
+  p.gimbal.bits = static_cast<int>(gb.integer("bits", p.gimbal.bits, 0, 24));
+  p.wire_rate_tau = gb.number("rate_tau", p.wire_rate_tau, positive());
+  gb.finish();
+  p.attitude_gain = tm.number("attitude_gain", p.attitude_gain, in_range(0.0, 1.0));
+  tm.finish();
   Section nv = s.child("nav");
   p.nav.mode =
       nv.choice("mode", p.nav.mode == NavMode::kRaw ? "raw" : "fused", {"raw", "fused"}) == "raw"

@@ -21,7 +21,14 @@ struct VehicleSensorParams {
   ImuParams imu;
   TelemetryParams telemetry;
   LoadCellParams load_cell;
+  GimbalParams gimbal;
+  double wire_rate_tau = 0.1;  // s, filtered derivative of the encoder angles (single lift)
+  // Attitude the vehicle knows: the gyro integrated at the IMU rate, pulled toward each
+  // telemetry sample by this fraction (a complementary filter, as an autopilot's estimator).
+  double attitude_gain = 0.1;
   NavParams nav;
+  BatteryParams battery;
+  double battery_soc0 = 1.0;  // initial state of charge
 };
 
 // Empty when every sensor timing is valid for the physics step dt, else why not.
@@ -37,6 +44,12 @@ struct VehicleMeasurement {
   double tension_scale = 1.0;               // measured / true tension (noise on a force vector)
   GnssFix fix = GnssFix::kFix;              // fix type of the last GNSS sample used
   double gnss_age = 0.0;                    // t - t_meas of the last GNSS sample (s)
+  // Wire direction toward the load ({n}, unit) from the gimbal encoders (angles relative to the
+  // body, Figure 3.1) and the attitude the vehicle knows; the time of that encoder sample.
+  Vec3 wire_n = Vec3::UnitZ();
+  double wire_t = 0.0;
+  double battery_soc = 1.0;  // state of charge (0..1)
+  double battery_v = 0.0;    // V
 };
 
 class VehicleAgent {
@@ -45,6 +58,8 @@ class VehicleAgent {
             const Vec3& v0);
   // Every physics tick, before the controllers run.
   void sense(double t, const PlatformTruth& truth);
+  // The charge drawn by the rotors over dt at total thrust T (N).
+  void draw(double thrust, double dt);
   const VehicleMeasurement& measurement() const { return m_; }
   const VehicleSensorParams& params() const { return p_; }
   long gnss_samples() const { return gnss_count_; }
@@ -55,7 +70,12 @@ class VehicleAgent {
   Imu imu_;
   Telemetry telemetry_;
   LoadCell load_cell_;
+  GimbalEncoders gimbal_;
   Navigation nav_;
+  BatteryState battery_;
+  Quat q_att_ = Quat::Identity();
+  bool have_att_ = false;
+  double last_imu_t_ = -1.0;
   VehicleMeasurement m_;
   GnssSample last_gnss_;
   Vec3 f_b_ = Vec3::Zero();

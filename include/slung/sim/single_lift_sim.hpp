@@ -57,6 +57,9 @@ struct SingleLiftState {
   SingleLiftMeasurement meas;
   Ch3ControllerState ctrl;
   VehicleAgent agent;  // sensors + navigation: what the controller sees of p and v
+  // Load angles (3.29) from the agent's wire direction and their filtered derivative.
+  Eigen::Vector2d enc = Eigen::Vector2d::Zero(), enc_rate = Eigen::Vector2d::Zero();
+  double enc_t = -1.0;
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
 };
