@@ -48,4 +48,4 @@ sensors:
   load_cell: {sigma: 0.05}
   nav: {mode: raw}
 log:
-  rate_hz: 100
+  rate_hz: 200  # the raw case oscillates: finer samples for the log-only Newton check
