@@ -46,9 +46,10 @@ target_link_libraries(slung_scenario PUBLIC slung_core yaml-cpp fmt::fmt PRIVATE
 
 # Run output (log.csv, summary.json, scenario.yaml) and the run driver.
 file(GLOB SLUNG_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+find_package(Threads REQUIRED)
 add_library(slung_io STATIC ${SLUNG_IO_SOURCES})
 target_include_directories(slung_io PUBLIC src)
-target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
                       PRIVATE slung_warnings)
 target_compile_definitions(slung_io PUBLIC SLUNG_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 

@@ -1,4 +1,4 @@
-// slung command line: run, validate and list scenarios, and report on run folders.
+// slung command line: run, validate and list scenarios, seeded sweeps, and report on run folders.
 // Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
 #include <fmt/format.h>
 
@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "io/run.hpp"
+#include "io/sweep.hpp"
 #include "report/report.hpp"
 #include "scenario/scenario.hpp"
 
@@ -29,6 +30,7 @@ std::string resolve_scenario(const std::string& arg) {
 }
 
 double duration_of(const slung::scenario::Scenario& sc) {
+  if (sc.family == "recovery") return sc.recovery.rates.duration;
   return sc.family == "multibody" ? sc.multibody.rates.duration : sc.single_lift.rates.duration;
 }
 
@@ -60,6 +62,20 @@ int cmd_run(const std::string& file, std::string out, long long seed,
       "{:.2f} s\n",
       out, res.physics_steps, duration_of(sc), res.wall_time_s);
   return report ? cmd_report({out}, "") : 0;
+}
+
+int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
+              slung::io::SweepOptions opt) {
+  opt.progress = true;
+  const auto res = slung::io::run_sweep(resolve_scenario(file), sets, opt);
+  int failed = 0;
+  for (const auto& r : res.runs) failed += r.ok ? 0 : 1;
+  fmt::print(
+      "wrote {}/sweep.json: {} runs, {} successes ({:.1f} %, 95 % Wilson interval {:.1f}-{:.1f} "
+      "%), {} failed, {:.1f} s on {} workers\n",
+      opt.out_dir, res.runs.size(), res.successes, 100 * res.success_rate, 100 * res.wilson_low,
+      100 * res.wilson_high, failed, res.wall_time_s, res.jobs);
+  return failed > 0 ? 1 : 0;
 }
 
 int cmd_list() {
@@ -104,6 +120,21 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("list", "List the bundled scenarios with a one-line description");
 
+  slung::io::SweepOptions sweep_opt;
+  std::string sweep_out;
+  CLI::App* swp = app.add_subcommand(
+      "sweep", "Run N seeded variations of a scenario in parallel and write DIR/sweep.json");
+  swp->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
+  swp->add_option("--seeds", sweep_opt.seeds, "Number of seeds (first_seed, first_seed + 1, ...)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  swp->add_option("--first-seed", sweep_opt.first_seed, "First seed (default 1)");
+  swp->add_option("--jobs", sweep_opt.jobs, "Worker threads (default: hardware cores)")
+      ->check(CLI::NonNegativeNumber);
+  swp->add_option("--out", sweep_out, "Output folder")->required();
+  swp->add_flag("--keep-runs", sweep_opt.keep_runs, "Also write every run's folder (seed_NNNN)");
+  swp->add_option("--set", sets, "Override a scenario key (repeatable)");
+
   std::vector<std::string> report_dirs;
   std::string report_out;
   CLI::App* rep = app.add_subcommand(
@@ -123,6 +154,10 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return cmd_run(file, out, seed, sets, with_report);
     if (rep->parsed()) return cmd_report(report_dirs, report_out);
+    if (swp->parsed()) {
+      sweep_opt.out_dir = sweep_out;
+      return cmd_sweep(file, sets, sweep_opt);
+    }
     if (val->parsed()) {
       const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
       fmt::print("{}: ok ({}, {}, {} s)\n", sc.file, sc.name, sc.family, duration_of(sc));

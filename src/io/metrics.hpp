@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "slung/sim/multibody_sim.hpp"
+#include "slung/sim/recovery_sim.hpp"
 
 namespace slung::io {
 
@@ -31,5 +32,8 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim);
 // Multibody family: cable length error of taut rigid cables, tensions, and how well each
 // multirotor's body z axis lines up with its cable at the end (Section 4.4.3, Figure 4.4).
 Metrics multibody_metrics(const Series& s, const MultibodySimModel& m);
+
+// Recovery family (Chapter 8): catch, miss, fence, tensions at impact, failsafes and abort.
+Metrics recovery_metrics(const Series& s, const RecoverySim& sim);
 
 }  // namespace slung::io

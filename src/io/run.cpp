@@ -100,7 +100,60 @@ struct EventLog {
       prev_active[i] = a[i];
     }
   }
+  int seen = 0;
+  void watch(const RecoverySim& sim) {
+    const RecoverySimState& st = sim.state();
+    for (; seen < st.n_events; ++seen) {
+      const RecoveryEvent& e = st.events[static_cast<std::size_t>(seen)];
+      nlohmann::json j = {{"t", e.t}, {"kind", e.kind}, {"what", e.what}};
+      if (std::string(e.kind) == "catch") j["edge_distance_m"] = e.value;
+      if (std::string(e.kind) == "miss") j["centre_distance_m"] = e.value;
+      list.push_back(j);
+    }
+  }
 };
+
+// summary.json objects of the recovery family: bodies, cables, runway, net, enums, outcome.
+void recovery_summary(const RecoverySim& sim, nlohmann::json& j) {
+  using nlohmann::json;
+  const RecoverySimModel& m = sim.model();
+  j["bodies"] = json::object();
+  for (int k = 0; k < 2; ++k)
+    j["bodies"]["uav" + std::to_string(k + 1)] = {
+        {"mass_kg", m.uavs[static_cast<std::size_t>(k)].params.mass}, {"kind", "multirotor"}};
+  j["bodies"]["net"] = {{"mass_kg", m.mb.bodies[static_cast<std::size_t>(m.net)].mass},
+                        {"kind", "rigid_body"}};
+  j["bodies"]["fw"] = {{"mass_kg", m.fw_mass}, {"kind", "fixed_wing"}};
+  j["cables"] = json::object();
+  for (int i = 0; i < 2; ++i)
+    j["cables"]["cable" + std::to_string(i + 1)] = {
+        {"from", "uav" + std::to_string(i + 1)},
+        {"to", "net"},
+        {"length_m", m.mb.cables[static_cast<std::size_t>(i)].length},
+        {"kind", "rigid"}};
+  const VirtualRunway& rw = m.runway;
+  const Vec3 rc = runway_recovery_point(rw);
+  j["runway"] = {{"origin", {rw.origin.x(), rw.origin.y(), rw.origin.z()}},
+                 {"heading_deg", rw.heading * 180.0 / 3.141592653589793},
+                 {"recovery_point", {rc.x(), rc.y(), rc.z()}},
+                 {"r_c_m", rw.r_c},
+                 {"length_m", rw.length},
+                 {"fence", {{"width_m", rw.fence.width}, {"height_m", rw.fence.height}}}};
+  j["net"] = {{"width_m", m.net_width}, {"height_m", m.net_height}};
+  json modes = json::array();
+  for (int k = 0; k <= static_cast<int>(RecoveryMode::kAbort); ++k)
+    modes.push_back(recovery_mode_name(static_cast<RecoveryMode>(k)));
+  json gains = json::array();
+  for (int k = 0; k < 3; ++k) gains.push_back(gain_profile_name(static_cast<GainProfile>(k)));
+  j["enums"] = {{"sup.mode", modes}, {"sup.gain", gains}};
+  const RecoveryOutcome& o = sim.state().out;
+  j["abort"] = {{"reason", abort_reason_name(o.abort)},
+                {"vehicle", o.abort_vehicle >= 0 ? json("uav" + std::to_string(o.abort_vehicle + 1))
+                                                 : json(nullptr)},
+                {"time_s", o.abort_time >= 0 ? json(o.abort_time) : json(nullptr)},
+                {"fault", o.fault_what},
+                {"fault_time_s", o.fault_time >= 0 ? json(o.fault_time) : json(nullptr)}};
+}
 
 nlohmann::json rk45_json(const Rk45Stats& st) {
   return {{"accepted", st.accepted}, {"rejected", st.rejected}, {"forced", st.forced}};
@@ -108,28 +161,29 @@ nlohmann::json rk45_json(const Rk45Stats& st) {
 
 // The common loop: log at log ticks, step, stop at the end or at the first failure.
 template <class Sim>
-void run_loop(Sim& sim, const std::vector<std::string>& names, AtomicFile& log, Series& series,
+void run_loop(Sim& sim, const std::vector<std::string>& names, std::FILE* log, Series& series,
               EventLog& events, const RunOptions& opt, RunResult& res) {
   std::vector<double> row(names.size());
   fmt::memory_buffer line;
   std::string head;
   for (const std::string& n : names) head += (head.empty() ? "" : ",") + n;
   head += "\n";
-  std::fputs(head.c_str(), log.get());
+  if (log) std::fputs(head.c_str(), log);
   series.names = names;
   series.cols.assign(names.size(), {});
   const auto emit = [&] {
     sim.log_row(row.data());
     for (double v : row)
       if (!std::isfinite(v)) return false;
+    for (std::size_t i = 0; i < row.size(); ++i) series.cols[i].push_back(row[i]);
+    if (!log) return true;
     line.clear();
     for (std::size_t i = 0; i < row.size(); ++i) {
       if (i) line.push_back(',');
       fmt::format_to(std::back_inserter(line), "{}", row[i]);
-      series.cols[i].push_back(row[i]);
     }
     line.push_back('\n');
-    std::fwrite(line.data(), 1, line.size(), log.get());
+    std::fwrite(line.data(), 1, line.size(), log);
     return true;
   };
   Progress bar(opt.progress);
@@ -157,16 +211,34 @@ void run_loop(Sim& sim, const std::vector<std::string>& names, AtomicFile& log, 
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path out(opt.out_dir);
-  fs::create_directories(out);
+  if (opt.write_files) fs::create_directories(out);
   RunResult res;
   using nlohmann::json;
   json j;
   Series series;
   EventLog events;
-  AtomicFile log(out / "log.csv");
+  std::unique_ptr<AtomicFile> log_file;
+  if (opt.write_files) log_file = std::make_unique<AtomicFile>(out / "log.csv");
+  std::FILE* log = log_file ? log_file->get() : nullptr;
+  const auto commit_log = [&] {
+    if (log_file) log_file->commit();
+  };
   double t_end = 0;
   std::string integrator;
-  if (s.family == "multibody") {
+  if (s.family == "recovery") {
+    const RecoverySimModel& m = s.recovery;
+    RecoverySim sim(m, s.seed);
+    run_loop(sim, sim.columns(), log, series, events, opt, res);
+    t_end = sim.state().t;
+    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+    recovery_summary(sim, j);
+    j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
+    commit_log();
+    res.ok = res.error.empty();
+    const RecoveryOutcome& o = sim.state().out;
+    res.abort_reason = abort_reason_name(o.abort);
+    if (res.ok) res.metrics = recovery_metrics(series, sim);
+  } else if (s.family == "multibody") {
     const MultibodySimModel& m = s.multibody;
     MultibodySim sim(m, s.seed);
     run_loop(sim, sim.columns(), log, series, events, opt, res);
@@ -190,7 +262,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     }
     j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
     if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
-    log.commit();
+    commit_log();
     res.ok = res.error.empty();
     if (res.ok) res.metrics = multibody_metrics(series, m);
   } else {
@@ -204,7 +276,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     j["cables"] = {
         {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
     if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
-    log.commit();
+    commit_log();
     res.ok = res.error.empty();
     if (res.ok) {
       const ReferenceModelParams& r = m.ch3.reference;
@@ -224,12 +296,14 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   j["physics_steps"] = res.physics_steps;
   j["wall_time_s"] = res.wall_time_s;
   j["integrator"] = integrator;
-  j["enums"] = json::object();
+  if (!j.contains("enums")) j["enums"] = json::object();
   j["events"] = events.list;
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
-  write_text(out / "summary.json", j.dump(2) + "\n");
-  write_text(out / "scenario.yaml", scenario::resolved_yaml(s));
+  if (opt.write_files) {
+    write_text(out / "summary.json", j.dump(2) + "\n");
+    write_text(out / "scenario.yaml", scenario::resolved_yaml(s));
+  }
   return res;
 }
 

@@ -12,7 +12,8 @@ namespace slung::io {
 
 struct RunOptions {
   std::string out_dir;
-  bool progress = false;  // progress bar on stderr (only when it is a terminal)
+  bool progress = false;     // progress bar on stderr (only when it is a terminal)
+  bool write_files = true;   // false: simulate and compute metrics only (sweeps)
 };
 
 struct RunResult {
@@ -21,6 +22,7 @@ struct RunResult {
   Metrics metrics;
   long physics_steps = 0;
   double wall_time_s = 0;
+  std::string abort_reason = "none";  // recovery family: the failsafe that aborted, or "none"
 };
 
 // Simulates s; writes the folder; returns ok = false when the run failed (summary says why).

@@ -1,5 +1,7 @@
 #include "scenario/scenario.hpp"
 
+#include "scenario/common.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,8 +12,9 @@
 namespace slung::scenario {
 
 namespace {
-
 constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+// Readers shared with the other families (scenario/common.hpp).
 
 void read_drag(Section s, DragParams& d) {
   d.linear = s.number("linear", d.linear, non_negative());
@@ -38,11 +41,6 @@ void read_wind(Section s, WindParams& w) {
   s.finish();
 }
 
-struct SimSettings {
-  SimRates& rates;
-  IntegratorKind& integrator;
-  Rk45Options& rk45;
-};
 
 void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long seed_override) {
   Section sim = root.child("sim");
@@ -86,6 +84,8 @@ void check_period(Section& s, const std::string& key, double period, double dt) 
     s.fail(key, fmt::format("must be a whole multiple of the physics step sim.dt = {} s (got {})",
                             dt, period));
 }
+
+namespace {
 
 void read_controller(Section c, SingleLiftModel& m) {
   const std::string type = c.choice("type", "backstepping", {"backstepping", "none"});
@@ -162,6 +162,8 @@ void read_controller(Section c, SingleLiftModel& m) {
   c.finish();
 }
 
+}  // namespace
+
 void read_sensors_and_log(Section& root, SimRates& r) {
   Section sens = root.child("sensors");
   r.sensor_period = sens.number("period", 0.01, positive());
@@ -181,6 +183,8 @@ void read_log(Section& root, SimRates& r) {
                          r.dt, rate));
   log.finish();
 }
+
+namespace {
 
 void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   SingleLiftModel& m = sc.single_lift;
@@ -216,6 +220,8 @@ void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   read_log(root, m.rates);
 }
 
+}  // namespace
+
 // Initial pose of one body: position, velocity, zyx attitude in degrees, body rate.
 MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
   MbInitialBody in;
@@ -227,6 +233,8 @@ MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
   s.finish();
   return in;
 }
+
+namespace {
 
 // Chapter 7 formation controller of a multibody scenario.
 void read_passivity(Section& ctl, MultibodySimModel& w) {
@@ -562,8 +570,10 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   Section root(doc, "", src, sc.resolved);
   sc.name = root.text("name", std::filesystem::path(file).stem().string());
   sc.description = root.text("description", "");
-  sc.family = root.choice("model", "single_lift", {"single_lift", "multibody"});
-  if (sc.family == "multibody")
+  sc.family = root.choice("model", "single_lift", {"single_lift", "multibody", "recovery"});
+  if (sc.family == "recovery")
+    read_recovery(root, sc, seed_override);
+  else if (sc.family == "multibody")
     read_multibody(root, sc, seed_override);
   else
     read_single_lift(root, sc, seed_override);

@@ -9,6 +9,7 @@
 
 #include "scenario/reader.hpp"
 #include "slung/sim/multibody_sim.hpp"
+#include "slung/sim/recovery_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
 namespace slung::scenario {
@@ -17,10 +18,11 @@ struct Scenario {
   std::string file;
   std::string name;
   std::string description;
-  std::string family;  // "single_lift" or "multibody"
+  std::string family;  // "single_lift", "multibody" or "recovery"
   std::uint64_t seed = 1;
   SingleLiftModel single_lift;
   MultibodySimModel multibody;
+  RecoverySimModel recovery;
   YAML::Node resolved;  // every value used, defaults filled in
 };
 

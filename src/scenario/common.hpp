@@ -1,0 +1,32 @@
+// Section readers shared by the scenario families (scenario.cpp, recovery_scenario.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "scenario/reader.hpp"
+#include "scenario/scenario.hpp"
+
+namespace slung::scenario {
+
+struct SimSettings {
+  SimRates& rates;
+  IntegratorKind& integrator;
+  Rk45Options& rk45;
+};
+
+void read_drag(Section s, DragParams& d);
+void read_wind(Section s, WindParams& w);
+// sim.* (duration, dt, integrator, rtol/atol, seed with the --seed override).
+void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long seed_override);
+void read_multirotor(Section& uav, MultirotorParams& mr, AutopilotParams& ap_out);
+// Fails at `key` unless period is a whole multiple of dt.
+void check_period(Section& s, const std::string& key, double period, double dt);
+void read_sensors_and_log(Section& root, SimRates& r);
+void read_log(Section& root, SimRates& r);
+MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def);
+
+// model: recovery (recovery_scenario.cpp).
+void read_recovery(Section& root, Scenario& sc, long long seed_override);
+
+}  // namespace slung::scenario
