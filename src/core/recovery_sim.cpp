@@ -295,9 +295,13 @@ void RecoverySim::control() {
     const auto ku = static_cast<std::size_t>(k);
     const Vec3 v = mb_velocity(m, state_.x, k);
     state_.v_est[ku] = v;
-    state_.p_est[ku] = state_.gnss_valid[ku]
-                           ? Vec3(state_.gnss[ku].p + (t - state_.gnss[ku].t_meas) * state_.gnss[ku].v)
-                           : mb_position(m, state_.x, k);
+    // Predicted with the velocity, corrected toward the extrapolated GNSS fix with time
+    // constant nav_tau (smooths code-GPS noise when RTK is lost; RTK noise is centimetres).
+    state_.p_est[ku] += dtc * v;
+    if (state_.gnss_valid[ku]) {
+      const Vec3 meas = state_.gnss[ku].p + (t - state_.gnss[ku].t_meas) * state_.gnss[ku].v;
+      state_.p_est[ku] += std::min(1.0, dtc / model_.nav_tau) * (meas - state_.p_est[ku]);
+    }
     Message msg;
     msg.type = MessageType::kState;
     msg.from = k + 1;
@@ -324,7 +328,11 @@ void RecoverySim::control() {
     h[k].last_link_rx = state_.last_rx[k];
     h[k].rtk_fix = !state_.gnss_valid[k] || state_.gnss[k].fix != GnssFix::kLost;
   }
-  const FailsafeResult fs = failsafe_update(model_.failsafe, state_.failsafe, t, h);
+  // The weight check guards against a snag: once the fixed-wing hangs in the net its weight is
+  // expected (an off-centre catch puts most of its 1.5 kg on one multirotor).
+  FailsafeParams fp = model_.failsafe;
+  if (state_.caught && !model_.weight_after_catch) fp.weight_check = false;
+  const FailsafeResult fs = failsafe_update(fp, state_.failsafe, t, h);
   const bool coord_tick = state_.tick % coord_every_ == 0;
   if (coord_tick || (fs.abort() && state_.sup.mode != RecoveryMode::kAbort))
     coordinate(static_cast<double>(coord_every_) * model_.rates.dt, coord_tick);
@@ -492,7 +500,7 @@ void RecoverySim::detect_crossing() {
         mb_set_body(m, state_.x, model_.fw, q1, v_fw);
         state_.catch_flag = true;
         add_event("catch", "fixed-wing in the net", c.edge_distance);
-      } else {
+      } else if (!state_.released) {  // a dropped net passed by is no recovery attempt
         ++o.misses;
         o.last_miss_centre = c.centre_distance;
         state_.miss_flag = true;

@@ -228,7 +228,9 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   for (GnssParams& gp : w.uav_gnss) gp = GnssParams{};
   {
     GnssParams gp;
-    read_gnss(root.child("gnss"), gp, dt);
+    Section gs = root.child("gnss");
+    w.nav_tau = gs.number("nav_tau", w.nav_tau, positive());
+    read_gnss(gs, gp, dt);
     w.uav_gnss = {gp, gp};
   }
 
@@ -254,6 +256,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   f.weight_limit = fa.number("weight_limit_kg", f.weight_limit, positive());
   f.weight_time = fa.number("weight_time", f.weight_time, positive());
   f.weight_check = fa.boolean("weight_check", true);
+  w.weight_after_catch = fa.boolean("weight_after_catch", false);
   f.link_timeout = fa.number("link_timeout", f.link_timeout, positive());
   f.rtk_timeout = fa.number("rtk_timeout", f.rtk_timeout, positive());
   fa.finish();

@@ -105,15 +105,17 @@ struct RecoverySimModel {
 
   // Platform.
   std::array<GnssParams, 2> uav_gnss;
+  double nav_tau = 0.2;  // s, correction time constant of the multirotors' position estimate
   NetworkParams network;  // nodes 0: fw, 1: uav1, 2: uav2
   BatteryParams battery;
   std::array<double, 2> battery_soc0{1.0, 1.0};
   FailsafeParams failsafe;
+  bool weight_after_catch = false;  // keep the weight failsafe armed once the fixed-wing is caught
   AbortParams abort;
 
   // Catch and ground.
-  double catch_stiffness = 40.0;  // N/m
-  double catch_damping = 12.0;    // N s/m
+  double catch_stiffness = 25.0;  // N/m
+  double catch_damping = 5.0;     // N s/m
   double ground_z = 0.0;          // m ({n} z of the ground)
   double ground_stiffness = 2000.0, ground_damping = 100.0, ground_friction = 5.0;
 

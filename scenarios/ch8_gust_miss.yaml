@@ -1,0 +1,26 @@
+name: ch8_gust_miss
+description: "Ch. 8 net recovery: a lateral gust just before impact makes the first pass miss; the next lap catches"
+model: recovery
+sim: {duration: 135, dt: 0.002, seed: 1}
+uav:
+  mass: 2.2
+  inertia: [0.03, 0.03, 0.05]
+  thrust_max: 50
+  drag: {quadratic: 0.06}
+  autopilot: {bandwidth: 12, damping: 0.9, tilt_max_deg: 35}
+  angular_damping: 0.02
+net: {width: 5, height: 3, mass: 0.6, cable_length: 3, drag: {quadratic: 0.05}}
+fixed_wing:
+  mass: 1.5
+  pattern: {start: [0, 0, 0], heading_deg: 0, length: 500, width: 150, landing_altitude: 10,
+            landing_airspeed: 12, cruise_altitude: 40, cruise_airspeed: 16}
+  initial: {distance: 220, offset: 0}
+runway: {recovery_fraction: 0.7, r_c: 40, length: 200, fence: {width: 20, height: 10}}
+wind:
+  mean: [-3.5, 0, 0]
+  gusts:
+    - {start: 8, duration: 3, amplitude: [-1.5, 1.0, 0]}
+    - {start: 22, duration: 2, amplitude: [0, 8, 0]}   # lateral, peaks 1 s before impact
+  dryden: {enabled: true, sigma: [0.4, 0.4, 0.2], airspeed: 8}
+controller: {period: 0.02}
+log: {rate_hz: 50}
