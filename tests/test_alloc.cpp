@@ -11,6 +11,7 @@
 #include "slung/platform/navigation.hpp"
 #include "slung/platform/sensors.hpp"
 #include "slung/sim/multibody_sim.hpp"
+#include "slung/sim/recovery_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
 namespace {
@@ -86,7 +87,8 @@ TEST(NoAllocation, ClosedLoopIdealRk45) {
 }
 TEST(NoAllocation, CounterSeesAllocations) {
   const long before = g_allocs.load();
-  auto* v = new std::vector<double>(100);
+  // volatile: the pointer escapes, so the compiler may not elide the allocation pair.
+  std::vector<double>* volatile v = new std::vector<double>(100);
   delete v;
   EXPECT_GE(g_allocs.load() - before, 2);
 }
@@ -275,4 +277,57 @@ TEST(NoAllocation, PlatformSensorsNetworkNavigation) {
   EXPECT_GT(delivered, 10000);
   EXPECT_EQ(fixes, 1998);
   EXPECT_GT(nav.updates(), 1990);
+}
+
+// The net-recovery world: both multirotors, net, fixed-wing, network, GNSS, failsafes; a catch
+// and an abort happen inside the counted loop.
+TEST(NoAllocation, RecoverySimCatchAndAbort) {
+  for (const bool with_fault : {false, true}) {
+    RecoverySimModel m;
+    MbUav u;
+    u.params.mass = 2.2;
+    m.uavs = {u, u};
+    m.uavs[1].body = 1;
+    RectanglePatternSpec ps;
+    ps.length = 500;
+    ps.width = 150;
+    m.pattern = rectangular_pattern(ps);
+    const LegEnds leg = landing_leg(m.pattern);
+    m.runway = runway_along_leg(leg.start, leg.end, 0.7, 40.0, 200.0, {20.0, 10.0});
+    m.fw_initial.p = runway_recovery_point(m.runway) - Vec3(150, 0, 0);
+    m.fw_initial.airspeed = 12.0;
+    m.fw_nav_gnss.default_fix = GnssFix::kLost;
+    m.fw_nav_gnss.latency = 0.0;
+    m.mb.bodies = {{"uav1", BodyKind::kRigid, 2.2, u.params.inertia},
+                   {"uav2", BodyKind::kRigid, 2.2, u.params.inertia},
+                   {"net", BodyKind::kRigid, 0.6, Vec3(1.7, 0.45, 1.25)},
+                   {"fw", BodyKind::kPoint, 1.5, Vec3(0.01, 0.01, 0.01)}};
+    MbInitialBody net0;
+    net0.p = m.runway.origin;
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 corner(0.0, k == 0 ? -2.5 : 2.5, -1.5);
+      MbInitialBody b;
+      b.p = net0.p + corner + Vec3(0, 0, -3.0);
+      m.initial.push_back(b);
+      CableSpec c;
+      c.body_a = k;
+      c.body_b = 2;
+      c.r_b = corner;
+      c.length = 3.0;
+      m.mb.cables.push_back(c);
+    }
+    m.initial.push_back(net0);
+    m.passivity.graph = complete_graph(2);
+    m.passivity.x_d = {m.initial[0].p, m.initial[1].p};
+    m.network = NetworkParams::full_mesh(3, LinkParams{}, 0.0);
+    m.wind.mean = Vec3(-3.5, 0, 0);
+    m.wind.dryden.enabled = true;
+    m.wind.dryden.sigma = Vec3(0.3, 0.3, 0.1);
+    m.rates = {0.002, 25.0, 0.02, 0.01, 0.02};
+    if (with_fault) m.faults.push_back({RecoveryFaultKind::kPilot, 14.0, 0});
+    RecoverySim sim(m, 3);
+    expect_no_allocation(sim);
+    EXPECT_EQ(sim.state().caught, !with_fault);
+    EXPECT_EQ(sim.state().released, with_fault);
+  }
 }

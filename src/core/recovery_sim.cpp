@@ -62,6 +62,14 @@ RecoverySim::RecoverySim(const RecoverySimModel& model, std::uint64_t seed)
   state_.active = mb_initial_active(m, {false, false});
   mb_project_velocities(m, ws_, state_.x, state_.active);
 
+  for (std::size_t k = 0; k < 2; ++k) {  // std::array of Eigen vectors is not zeroed by {}
+    state_.cable_force_meas[k].setZero();
+    state_.cable_force_int[k].setZero();
+    state_.F_cmd[k].setZero();
+    state_.p_est[k].setZero();
+    state_.v_est[k].setZero();
+    state_.abort_cmd.target[k].setZero();
+  }
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     gnss_[ku].init(model_.uav_gnss[ku], dt, mix(seed, 10 + ku));

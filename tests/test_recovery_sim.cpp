@@ -1,0 +1,201 @@
+// The Chapter 8 net-recovery world end to end: the bundled ch8_* scenarios through the simulator
+// and the run driver (catch, fence, weight failsafe, gust miss then catch, each fault's abort
+// reason, latency and separation), determinism, the sweep API and scenario errors.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/run.hpp"
+#include "io/sweep.hpp"
+#include "scenario/scenario.hpp"
+
+using namespace slung;
+
+namespace {
+
+std::string scen(const std::string& name) {
+  return io::bundled_scenario_dir() + "/" + name + ".yaml";
+}
+
+struct Ran {
+  scenario::Scenario sc;
+  io::RunResult res;
+  double metric(const std::string& k) const {
+    const auto it = res.metrics.find(k);
+    return it == res.metrics.end() ? -1e9 : it->second;
+  }
+};
+
+Ran run(const std::string& name, long long seed = -1) {
+  Ran r{scenario::load_scenario(scen(name), {}, seed), {}};
+  io::RunOptions opt;
+  opt.write_files = false;
+  r.res = io::run_scenario(r.sc, opt);
+  EXPECT_TRUE(r.res.ok) << r.res.error;
+  return r;
+}
+
+// Steps the world to the end; returns it for its events and outcome.
+std::unique_ptr<RecoverySim> simulate(const std::string& name, long long seed = -1) {
+  const auto sc = scenario::load_scenario(scen(name), {}, seed);
+  auto sim = std::make_unique<RecoverySim>(sc.recovery, sc.seed);
+  while (!sim->done()) EXPECT_FALSE(sim->step().has_value());
+  return sim;
+}
+
+}  // namespace
+
+TEST(RecoverySim, NominalCatchesInsideTheFenceWithoutTheWeightFailsafe) {
+  const Ran r = run("ch8_recovery");
+  EXPECT_EQ(r.metric("caught_count"), 1);
+  EXPECT_EQ(r.metric("miss_count"), 0);
+  EXPECT_EQ(r.metric("abort_count"), 0);
+  EXPECT_EQ(r.metric("fence_violation_s"), 0.0);
+  EXPECT_EQ(r.metric("weight_failsafe_count"), 0);
+  EXPECT_GT(r.metric("catch_edge_distance_m"), 0.0);
+  // The net's give and the tensions at impact are physically plausible.
+  EXPECT_GT(r.metric("catch_give_m"), 0.4);
+  EXPECT_LT(r.metric("catch_give_m"), 1.2);
+  for (const char* k : {"uav1_peak_tension_kg", "uav2_peak_tension_kg"}) {
+    EXPECT_GT(r.metric(k), 0.5) << k;
+    EXPECT_LT(r.metric(k), 4.0) << k;
+  }
+  std::printf("[measured] ch8_recovery: edge %.2f m, centre %.2f m, give %.2f m, peak %.2f / %.2f "
+              "kgf, load-cell max %.2f kgf, net at %.1f m (r_c %.0f), rel. speed %.2f m/s\n",
+              r.metric("catch_edge_distance_m"), r.metric("catch_centre_distance_m"),
+              r.metric("catch_give_m"), r.metric("uav1_peak_tension_kg"),
+              r.metric("uav2_peak_tension_kg"), r.metric("load_cell_max_kg"),
+              r.metric("catch_net_along_m"), r.sc.recovery.runway.r_c,
+              r.metric("catch_relative_speed_mps"));
+}
+
+TEST(RecoverySim, TheFixedWingHangsInTheNetAfterTheCatch) {
+  // The catch spring acts on the net and the fixed-wing only, equal and opposite (the
+  // multirotors feel it through the cables: check-run --newton in cli_test.sh).
+  const auto sc = scenario::load_scenario(scen("ch8_recovery"), {});
+  RecoverySim sim(sc.recovery, sc.seed);
+  while (!sim.done() && !sim.state().caught) ASSERT_FALSE(sim.step().has_value());
+  ASSERT_TRUE(sim.state().caught);
+  while (!sim.done()) ASSERT_FALSE(sim.step().has_value());
+  const MultibodyModel& m = sim.model().mb;
+  const Vec3 d = mb_position(m, sim.state().x, sim.model().fw) -
+                 mb_position(m, sim.state().x, sim.model().net);
+  EXPECT_LT(d.norm(), 3.0);
+  // At rest the spring carries the fixed-wing's weight.
+  EXPECT_NEAR(sim.catch_force(sim.state().x).z(), -sim.model().fw_mass * m.g, 3.0);
+}
+
+TEST(Ch8Runs, GustMissThenCatchOnTheNextPass) {
+  const auto sim = simulate("ch8_gust_miss");
+  const RecoverySimState& st = sim->state();
+  double t_miss = -1, t_catch = -1;
+  for (int i = 0; i < st.n_events; ++i) {
+    const std::string kind = st.events[static_cast<std::size_t>(i)].kind;
+    if (kind == "miss" && t_miss < 0) t_miss = st.events[static_cast<std::size_t>(i)].t;
+    if (kind == "catch" && t_catch < 0) t_catch = st.events[static_cast<std::size_t>(i)].t;
+    EXPECT_NE(kind, "abort");
+  }
+  ASSERT_GT(t_miss, 0.0);
+  ASSERT_GT(t_catch, t_miss + 30.0);  // a lap later
+  EXPECT_EQ(st.out.misses, 1);
+  EXPECT_EQ(st.out.catches, 1);
+  std::printf("[measured] ch8_gust_miss: miss at %.1f s (%.2f m from the centre), catch at %.1f s "
+              "(edge %.2f m)\n",
+              t_miss, st.out.last_miss_centre, t_catch, st.out.catch_hit.edge_distance);
+}
+
+TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
+  struct Case {
+    const char* name;
+    AbortReason reason;
+  };
+  for (const Case c : {Case{"ch8_fault_pilot", AbortReason::kPilot},
+                       Case{"ch8_fault_battery", AbortReason::kBattery},
+                       Case{"ch8_fault_overweight", AbortReason::kOverweight},
+                       Case{"ch8_fault_link", AbortReason::kLink},
+                       Case{"ch8_fault_rtk", AbortReason::kRtk}}) {
+    const Ran r = run(c.name);
+    const RecoverySimModel& m = r.sc.recovery;
+    EXPECT_EQ(r.res.abort_reason, abort_reason_name(c.reason)) << c.name;
+    // Threshold + the sensing delay of the condition + one control period.
+    const double dtc = m.rates.control_period;
+    double bound = dtc;
+    if (c.reason == AbortReason::kOverweight)
+      bound += m.failsafe.weight_time + m.rates.sensor_period;
+    if (c.reason == AbortReason::kLink)
+      bound += m.failsafe.link_timeout + m.network.links[0].latency;
+    if (c.reason == AbortReason::kRtk)
+      bound += m.failsafe.rtk_timeout + m.uav_gnss[0].latency + m.uav_gnss[0].period;
+    const double lat = r.metric("abort_latency_s");
+    EXPECT_GE(lat, 0.0) << c.name;
+    EXPECT_LE(lat, bound + 1e-9) << c.name;
+    EXPECT_EQ(r.metric("caught_count"), 0) << c.name;
+    EXPECT_EQ(r.metric("catch_after_abort_count"), 0) << c.name;
+    EXPECT_GE(r.metric("abort_separation_gain_m"), 3.0) << c.name;
+    std::printf("[measured] %s: abort %s, latency %.3f s (bound %.3f), separation +%.2f m\n",
+                c.name, r.res.abort_reason.c_str(), lat, bound,
+                r.metric("abort_separation_gain_m"));
+  }
+}
+
+TEST(RecoverySim, SameSeedSameLogOtherSeedDifferent) {
+  const auto rows = [](long long seed) {
+    const auto sc = scenario::load_scenario(scen("ch8_recovery"), {"sim.duration=20"}, seed);
+    RecoverySim sim(sc.recovery, sc.seed);
+    std::vector<double> row(sim.columns().size()), all;
+    while (!sim.done()) {
+      if (sim.log_due()) {
+        sim.log_row(row.data());
+        all.insert(all.end(), row.begin(), row.end());
+      }
+      EXPECT_FALSE(sim.step().has_value());
+    }
+    return all;
+  };
+  const auto a = rows(5), b = rows(5), c = rows(6);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Ch8Runs, SweepOnAHandfulOfSeedsIsDeterministicAndCounts) {
+  io::SweepOptions o;
+  o.seeds = 4;
+  o.jobs = 2;
+  const io::SweepResult a = io::run_sweep(scen("ch8_recovery"), {}, o);
+  o.jobs = 1;
+  const io::SweepResult b = io::run_sweep(scen("ch8_recovery"), {}, o);
+  ASSERT_EQ(a.runs.size(), 4u);
+  int s = 0;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_TRUE(a.runs[i].ok) << a.runs[i].error;
+    EXPECT_EQ(a.runs[i].seed, 1 + i);
+    EXPECT_EQ(a.runs[i].crossing_centre_distance_m, b.runs[i].crossing_centre_distance_m);
+    EXPECT_EQ(a.runs[i].uav1_peak_tension_n, b.runs[i].uav1_peak_tension_n);
+    s += a.runs[i].success ? 1 : 0;
+  }
+  EXPECT_EQ(a.successes, s);
+  EXPECT_LE(a.wilson_low, a.success_rate);
+  EXPECT_GE(a.wilson_high, a.success_rate);
+  const auto w = io::wilson_interval(8, 10);
+  EXPECT_NEAR(w.first, 0.4902, 1e-3);
+  EXPECT_NEAR(w.second, 0.9433, 1e-3);
+  std::printf("[measured] sweep of 4 seeds: %d successes\n", a.successes);
+}
+
+TEST(RecoverySim, ScenarioErrorsNameFileLineAndKey) {
+  const std::string f = std::string(SLUNG_TEST_TMP) + "/bad_recovery.yaml";
+  std::filesystem::create_directories(SLUNG_TEST_TMP);
+  std::ofstream(f) << "model: recovery\nuav: {mass: 2.2}\nnet:\n  widht: 5\n";
+  try {
+    scenario::load_scenario(f, {});
+    FAIL() << "no error";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(f + ":4: key 'net.widht'"), std::string::npos)
+        << e.what();
+  }
+  std::ofstream(f) << "model: recovery\nuav: {mass: 2.2}\nfaults:\n  - {type: melt, t: 3}\n";
+  EXPECT_THROW(scenario::load_scenario(f, {}), scenario::ScenarioError);
+}
