@@ -1,5 +1,7 @@
 #include "scenario/scenario.hpp"
 
+#include "scenario/common.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -12,8 +14,9 @@
 namespace slung::scenario {
 
 namespace {
-
 constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+// Readers shared with the other families (scenario/common.hpp).
 
 void read_drag(Section s, DragParams& d) {
   d.linear = s.number("linear", d.linear, non_negative());
@@ -40,11 +43,6 @@ void read_wind(Section s, WindParams& w) {
   s.finish();
 }
 
-struct SimSettings {
-  SimRates& rates;
-  IntegratorKind& integrator;
-  Rk45Options& rk45;
-};
 
 void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long seed_override) {
   Section sim = root.child("sim");
@@ -88,6 +86,8 @@ void check_period(Section& s, const std::string& key, double period, double dt) 
     s.fail(key, fmt::format("must be a whole multiple of the physics step sim.dt = {} s (got {})",
                             dt, period));
 }
+
+namespace {
 
 void read_controller(Section c, SingleLiftModel& m) {
   const std::string type = c.choice("type", "backstepping", {"backstepping", "none"});
@@ -164,6 +164,16 @@ void read_controller(Section c, SingleLiftModel& m) {
   c.finish();
 }
 
+}  // namespace
+
+// Only the sensor grid (families with their own sensor models, e.g. model: recovery).
+void read_sensors_and_log(Section& root, SimRates& r) {
+  Section sens = root.child("sensors");
+  r.sensor_period = sens.number("period", 0.01, positive());
+  check_period(sens, "period", r.sensor_period, r.dt);
+  sens.finish();
+}
+
 // The sensor grid of the perfect profile, and the scenario-wide on-board sensors.
 void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs) {
   Section sens = root.child("sensors");
@@ -184,6 +194,8 @@ void read_log(Section& root, SimRates& r) {
                          r.dt, rate));
   log.finish();
 }
+
+namespace {
 
 void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   SingleLiftModel& m = sc.single_lift;
@@ -219,6 +231,8 @@ void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   read_log(root, m.rates);
 }
 
+}  // namespace
+
 // Initial pose of one body: position, velocity, zyx attitude in degrees, body rate.
 MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
   MbInitialBody in;
@@ -230,6 +244,8 @@ MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def) {
   s.finish();
   return in;
 }
+
+namespace {
 
 // Chapter 7 formation controller of a multibody scenario.
 void read_passivity(Section& ctl, MultibodySimModel& w) {
@@ -575,8 +591,10 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   Section root(doc, "", src, sc.resolved);
   sc.name = root.text("name", std::filesystem::path(file).stem().string());
   sc.description = root.text("description", "");
-  sc.family = root.choice("model", "single_lift", {"single_lift", "multibody"});
-  if (sc.family == "multibody")
+  sc.family = root.choice("model", "single_lift", {"single_lift", "multibody", "recovery"});
+  if (sc.family == "recovery")
+    read_recovery(root, sc, seed_override);
+  else if (sc.family == "multibody")
     read_multibody(root, sc, seed_override);
   else
     read_single_lift(root, sc, seed_override);
