@@ -26,6 +26,7 @@ void MbWorkspace::init(const MultibodyModel& m) {
   nu.setZero(m.nv);
   acc_u.setZero(m.nv);
   acc.setZero(m.nv);
+  dq.setZero(m.nv);
   minv.setZero(m.nv);
   for (std::size_t b = 0; b < nb; ++b) {
     const int o = m.v_off[b];
@@ -240,6 +241,15 @@ void scatter_velocities(const MultibodyModel& m, const MbWorkspace& ws, MbVector
 void mb_derivative(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x,
                    const MbLoads& loads, MbVector& dx, ActiveSet& active, bool select_active) {
   mb_kinematics(m, ws, x);
+  // Resting contact: a slack rigid cable at its length (within the drift tolerance) and not
+  // shortening faster than taut_rate is offered to the active set again; its multiplier decides
+  // below. Otherwise it could only come back through a snap at the end of a step, after a whole
+  // step of free flight, and that impulse knocks the other taut cables slack (chatter).
+  if (select_active)
+    for (int i : ws.rigid)
+      if (!active[i] && ws.cable[i].length >= m.cables[i].length - m.taut_gap &&
+          ws.cable[i].rate >= -m.taut_rate)
+        active[i] = 1;
   const std::size_t nb = m.bodies.size();
   for (std::size_t b = 0; b < nb; ++b) {
     ws.f_tot[b] = loads.force[b];
@@ -420,14 +430,15 @@ int mb_resolve_taut(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, Activ
   }
   assemble_k(m, ws, use);
   solve_k(ws);
-  ws.acc.setZero();
-  add_rows(m, ws, use, ws.acc);
+  // In its own buffer: ws.acc keeps the accelerations of the last evaluation (the IMU reads it).
+  ws.dq.setZero();
+  add_rows(m, ws, use, ws.dq);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     const int o = m.v_off[b], xo = m.x_off[b];
-    x.segment<3>(xo) += ws.acc.segment<3>(o);
+    x.segment<3>(xo) += ws.dq.segment<3>(o);
     if (m.bodies[b].kind == BodyKind::kRigid) {
       const Quat q1 =
-          quat_integrate(mb_attitude(m, x, static_cast<int>(b)), ws.acc.segment<3>(o + 3), 1.0);
+          quat_integrate(mb_attitude(m, x, static_cast<int>(b)), ws.dq.segment<3>(o + 3), 1.0);
       x.segment<4>(xo + 6) << q1.w(), q1.x(), q1.y(), q1.z();
     }
   }

@@ -51,6 +51,10 @@ struct MultibodyModel {
   std::vector<BodySpec> bodies;
   std::vector<CableSpec> cables;
   Stabilization stabilization;
+  // A slack rigid cable within taut_gap of its length and shortening slower than taut_rate is
+  // re-offered to the active set at each step start (resting contact; its multiplier decides).
+  double taut_gap = 1e-4;   // m
+  double taut_rate = 0.02;  // m/s
   double g = 9.81;
   // Layout, filled by finalize(): offsets into the state vector x and the velocity vector nu.
   std::vector<int> x_off, v_off;
@@ -83,6 +87,7 @@ struct MbWorkspace {
   std::vector<Mat3> R;
   std::vector<Vec3> omega;
   MbVector nu, acc_u, acc, minv;
+  MbVector dq;  // position correction of mb_resolve_taut
   std::vector<CableInfo> cable;
   // Constraint rows of the active rigid cables: 6 coefficients on each end body.
   Eigen::Matrix<double, Eigen::Dynamic, 6> ja, jb;
