@@ -72,45 +72,69 @@ Vector3d place(double mu_deg, double l_deg, double d = 2.0) {
   return d * Vector3d(std::cos(mu) * std::cos(l), std::cos(mu) * std::sin(l), -std::sin(mu));
 }
 
-// Largest |mu - mu_d| or |l - l_d| (deg) at the end of a run from the given starts.
-double final_error(scenario::Scenario sc, const std::vector<std::pair<double, double>>& starts,
-                   double duration) {
+// Largest |mu - mu_d| or |l - l_d| (deg) at the end of a run from the given starts, and the
+// number of cable snaps over its last 30 s (0 once the formation rests on taut cables).
+struct FinalError {
+  double deg = 0.0;
+  long late_snaps = 0;
+};
+
+FinalError final_error(scenario::Scenario sc, const std::vector<std::pair<double, double>>& starts,
+                       double duration) {
   sc.multibody.rates.duration = duration;
   for (std::size_t k = 0; k < starts.size(); ++k)
     sc.multibody.initial[k].p = place(starts[k].first, starts[k].second);
   MultibodySim sim(sc.multibody, 1);
-  while (!sim.done()) EXPECT_FALSE(sim.step().has_value());
-  double e = 0;
+  long snaps_before = 0;
+  while (!sim.done()) {
+    if (sim.state().t < duration - 30.0) snaps_before = sim.state().snaps;
+    EXPECT_FALSE(sim.step().has_value());
+  }
+  FinalError r;
   for (const KinematicVehicleState& s : sim.state().kv)
-    e = std::max({e, std::abs(s.mu_err), std::abs(s.l_err)});
-  return e / kDeg;
+    r.deg = std::max({r.deg, std::abs(s.mu_err), std::abs(s.l_err)});
+  r.deg /= kDeg;
+  r.late_snaps = sim.state().snaps - snaps_before;
+  return r;
 }
 
 }  // namespace
 
-// The thesis' assignment converges within 1 deg. The other five assignments of the same three
-// starts, and random starts, stay bounded but some stop 1-3 deg short (a cable chattering at
-// the slack limit; see the issue note): measured and bounded here, not claimed converged.
+// Every assignment of the three Section 5.2.1 starts to the vehicles converges within 1 deg, and
+// no cable chatters at the end. (Three of them used to stop up to 2.3 deg short: a rigid cable
+// that went slack in the transient could only come back through a snap at the end of a step, and
+// each snap knocked the other cables slack, one snap per step for ever, with the IMU sample
+// reading the snap's position correction; docs/seed-notes.md, Chapter 5.)
 TEST(Kinematic, ConvergesFromEverySection521Start) {
   const std::vector<std::pair<double, double>> thesis{{30, -180}, {45, -60}, {60, 60}};
-  const double own = final_error(formation(), thesis, 30.0);
-  std::printf("[measured] Section 5.2.1 start as in the thesis: final error %.5f deg\n", own);
-  EXPECT_LT(own, 1.0);
+  const FinalError own = final_error(formation(), thesis, 30.0);
+  std::printf("[measured] Section 5.2.1 start as in the thesis: final error %.5f deg\n", own.deg);
+  EXPECT_LT(own.deg, 1.0);
   std::vector<std::pair<double, double>> starts = thesis;
   std::sort(starts.begin(), starts.end());
   double worst = 0;
+  long snaps = 0;
   do {
-    worst = std::max(worst, final_error(formation(), starts, 90.0));
+    const FinalError e = final_error(formation(), starts, 90.0);
+    EXPECT_LT(e.deg, 1.0) << "starts (" << starts[0].first << ", " << starts[0].second << "), ("
+                          << starts[1].first << ", " << starts[1].second << "), ("
+                          << starts[2].first << ", " << starts[2].second << ")";
+    EXPECT_EQ(e.late_snaps, 0);
+    worst = std::max(worst, e.deg);
+    snaps = std::max(snaps, e.late_snaps);
   } while (std::next_permutation(starts.begin(), starts.end()));
-  std::printf("[measured] Section 5.2.1 starts, all 6 assignments: worst final error %.4f deg\n",
-              worst);
-  EXPECT_LT(worst, 5.0);
+  std::printf(
+      "[measured] Section 5.2.1 starts, all 6 assignments: worst final error %.2e deg, cable snaps "
+      "in the last 30 s %ld\n",
+      worst, snaps);
+  EXPECT_LT(worst, 1.0);
 }
 
 TEST(Kinematic, ConvergesFromRandomStarts) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> mu(25, 70), l(-180, 180);
   double worst = 0;
+  long snaps = 0;
   int done = 0;
   while (done < 20) {
     std::vector<std::pair<double, double>> s;
@@ -121,9 +145,15 @@ TEST(Kinematic, ConvergesFromRandomStarts) {
       for (int b = a + 1; b < 3; ++b)
         ok = ok && (place(s[a].first, s[a].second) - place(s[b].first, s[b].second)).norm() > 1.0;
     if (!ok) continue;
-    worst = std::max(worst, final_error(formation(), s, 90.0));
+    const FinalError e = final_error(formation(), s, 90.0);
+    EXPECT_LT(e.deg, 1.0) << "random start " << done;
+    EXPECT_EQ(e.late_snaps, 0) << "random start " << done;
+    worst = std::max(worst, e.deg);
+    snaps = std::max(snaps, e.late_snaps);
     ++done;
   }
-  std::printf("[measured] 20 random starts: worst final error %.4f deg\n", worst);
-  EXPECT_LT(worst, 5.0);
+  std::printf(
+      "[measured] 20 random starts: worst final error %.2e deg, cable snaps in the last 30 s %ld\n",
+      worst, snaps);
+  EXPECT_LT(worst, 1.0);
 }
