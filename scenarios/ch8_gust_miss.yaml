@@ -20,7 +20,7 @@ wind:
   mean: [-3.5, 0, 0]
   gusts:
     - {start: 8, duration: 3, amplitude: [-1.5, 1.0, 0]}
-    - {start: 22, duration: 2, amplitude: [0, 8, 0]}   # lateral, peaks 1 s before impact
+    - {start: 22.3, duration: 2, amplitude: [0, 9, 0]}   # lateral, peaks 0.7 s before impact
   dryden: {enabled: true, sigma: [0.4, 0.4, 0.2], airspeed: 8}
 controller: {period: 0.02}
 log: {rate_hz: 50}

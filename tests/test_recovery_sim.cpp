@@ -63,13 +63,29 @@ TEST(RecoverySim, NominalCatchesInsideTheFenceWithoutTheWeightFailsafe) {
     EXPECT_GT(r.metric(k), 0.5) << k;
     EXPECT_LT(r.metric(k), 4.0) << k;
   }
-  std::printf("[measured] ch8_recovery: edge %.2f m, centre %.2f m, give %.2f m, peak %.2f / %.2f "
-              "kgf, load-cell max %.2f kgf, net at %.1f m (r_c %.0f), rel. speed %.2f m/s\n",
-              r.metric("catch_edge_distance_m"), r.metric("catch_centre_distance_m"),
-              r.metric("catch_give_m"), r.metric("uav1_peak_tension_kg"),
-              r.metric("uav2_peak_tension_kg"), r.metric("load_cell_max_kg"),
-              r.metric("catch_net_along_m"), r.sc.recovery.runway.r_c,
-              r.metric("catch_relative_speed_mps"));
+  std::printf(
+      "[measured] ch8_recovery: edge %.2f m, centre %.2f m, give %.2f m, peak %.2f / %.2f "
+      "kgf, load-cell max %.2f kgf, net at %.1f m (r_c %.0f), rel. speed %.2f m/s\n",
+      r.metric("catch_edge_distance_m"), r.metric("catch_centre_distance_m"),
+      r.metric("catch_give_m"), r.metric("uav1_peak_tension_kg"), r.metric("uav2_peak_tension_kg"),
+      r.metric("load_cell_max_kg"), r.metric("catch_net_along_m"), r.sc.recovery.runway.r_c,
+      r.metric("catch_relative_speed_mps"));
+}
+
+// The weight failsafe stays armed through the catch (Section 8.4.6). The nominal catch hits
+// 1.56 m off the middle: if the fixed-wing stayed there (no sliding in the sagging net) the near
+// multirotor would hold over 1.5 kg for longer than 0.5 s and abort a good catch.
+TEST(RecoverySim, WeightFailsafeArmedThroughTheCatch) {
+  auto sc = scenario::load_scenario(scen("ch8_recovery"), {"catch.slide_tau=0"});
+  io::RunOptions opt;
+  opt.write_files = false;
+  const auto res = io::run_scenario(sc, opt);
+  ASSERT_TRUE(res.ok) << res.error;
+  std::printf("[measured] ch8_recovery without sliding: weight failsafe %g, abort '%s'\n",
+              res.metrics.at("weight_failsafe_count"), res.abort_reason.c_str());
+  EXPECT_EQ(res.metrics.at("caught_count"), 1);
+  EXPECT_EQ(res.metrics.at("weight_failsafe_count"), 1);
+  EXPECT_EQ(res.abort_reason, "overweight");
 }
 
 TEST(RecoverySim, TheFixedWingHangsInTheNetAfterTheCatch) {
@@ -102,9 +118,10 @@ TEST(Ch8Runs, GustMissThenCatchOnTheNextPass) {
   ASSERT_GT(t_catch, t_miss + 30.0);  // a lap later
   EXPECT_EQ(st.out.misses, 1);
   EXPECT_EQ(st.out.catches, 1);
-  std::printf("[measured] ch8_gust_miss: miss at %.1f s (%.2f m from the centre), catch at %.1f s "
-              "(edge %.2f m)\n",
-              t_miss, st.out.last_miss_centre, t_catch, st.out.catch_hit.edge_distance);
+  std::printf(
+      "[measured] ch8_gust_miss: miss at %.1f s (%.2f m from the centre), catch at %.1f s "
+      "(edge %.2f m)\n",
+      t_miss, st.out.last_miss_centre, t_catch, st.out.catch_hit.edge_distance);
 }
 
 TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
@@ -112,11 +129,11 @@ TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
     const char* name;
     AbortReason reason;
   };
-  for (const Case c : {Case{"ch8_fault_pilot", AbortReason::kPilot},
-                       Case{"ch8_fault_battery", AbortReason::kBattery},
-                       Case{"ch8_fault_overweight", AbortReason::kOverweight},
-                       Case{"ch8_fault_link", AbortReason::kLink},
-                       Case{"ch8_fault_rtk", AbortReason::kRtk}}) {
+  for (const Case c :
+       {Case{"ch8_fault_pilot", AbortReason::kPilot},
+        Case{"ch8_fault_battery", AbortReason::kBattery},
+        Case{"ch8_fault_overweight", AbortReason::kOverweight},
+        Case{"ch8_fault_link", AbortReason::kLink}, Case{"ch8_fault_rtk", AbortReason::kRtk}}) {
     const Ran r = run(c.name);
     const RecoverySimModel& m = r.sc.recovery;
     EXPECT_EQ(r.res.abort_reason, abort_reason_name(c.reason)) << c.name;
@@ -193,8 +210,7 @@ TEST(RecoverySim, ScenarioErrorsNameFileLineAndKey) {
     scenario::load_scenario(f, {});
     FAIL() << "no error";
   } catch (const scenario::ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find(f + ":4: key 'net.widht'"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(f + ":4: key 'net.widht'"), std::string::npos) << e.what();
   }
   std::ofstream(f) << "model: recovery\nuav: {mass: 2.2}\nfaults:\n  - {type: melt, t: 3}\n";
   EXPECT_THROW(scenario::load_scenario(f, {}), scenario::ScenarioError);

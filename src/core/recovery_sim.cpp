@@ -9,7 +9,8 @@ namespace slung {
 namespace {
 
 std::uint64_t mix(std::uint64_t seed, std::uint64_t k) {
-  std::uint64_t x = seed * 0x9E3779B97F4A7C15ULL + k * 0xD1B54A32D192ED03ULL + 0x632BE59BD9B4E019ULL;
+  std::uint64_t x =
+      seed * 0x9E3779B97F4A7C15ULL + k * 0xD1B54A32D192ED03ULL + 0x632BE59BD9B4E019ULL;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);
@@ -18,7 +19,8 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t k) {
 // Ground contact at the CG: a one-sided spring-damper below ground_z and viscous friction.
 Vec3 ground_force(const RecoverySimModel& m, const Vec3& p, const Vec3& v) {
   if (p.z() <= m.ground_z) return Vec3::Zero();
-  const double fz = std::min(0.0, -m.ground_stiffness * (p.z() - m.ground_z) - m.ground_damping * v.z());
+  const double fz =
+      std::min(0.0, -m.ground_stiffness * (p.z() - m.ground_z) - m.ground_damping * v.z());
   return Vec3(-m.ground_friction * v.x(), -m.ground_friction * v.y(), fz);
 }
 
@@ -78,8 +80,8 @@ RecoverySim::RecoverySim(const RecoverySimModel& model, std::uint64_t seed)
     const MbUav& u = model_.uavs[ku];
     const double net_share = 0.5 * m.bodies[static_cast<std::size_t>(model_.net)].mass;
     state_.F_cmd[ku] = Vec3(0, 0, -(u.params.mass + net_share) * m.g);
-    state_.setpoint[ku] = autopilot_setpoint(u.autopilot, u.params, state_.F_cmd[ku],
-                                             model_.runway.heading);
+    state_.setpoint[ku] =
+        autopilot_setpoint(u.autopilot, u.params, state_.F_cmd[ku], model_.runway.heading);
     state_.setpoint[ku].q_d = model_.initial[ku].q;
     state_.p_est[ku] = mb_position(m, state_.x, k);
     state_.v_est[ku] = mb_velocity(m, state_.x, k);
@@ -355,7 +357,8 @@ void RecoverySim::control() {
     Vec3 F;
     if (state_.released) {
       const Vec3 vd = abort_velocity(state_.p_est[ku], state_.abort_cmd.target[ku], model_.abort);
-      F = Vec3(0, 0, -u.params.mass * m.g) + u.params.mass * model_.abort_k_v * (vd - state_.v_est[ku]);
+      F = Vec3(0, 0, -u.params.mass * m.g) +
+          u.params.mass * model_.abort_k_v * (vd - state_.v_est[ku]);
     } else {
       Vec3 p_nb = state_.p_est[ku], v_nb = state_.v_est[ku];
       if (state_.nb_valid[ku]) {
@@ -384,8 +387,8 @@ void RecoverySim::control() {
   }
   // Fixed-wing autopilot on its code-GPS estimate (extrapolated to now).
   if (!state_.caught && state_.fw_nav_valid) {
-    const FixedWingNavEstimate nav{
-        state_.fw_nav.p + (t - state_.fw_nav.t_meas) * state_.fw_nav.v, state_.fw_nav.v};
+    const FixedWingNavEstimate nav{state_.fw_nav.p + (t - state_.fw_nav.t_meas) * state_.fw_nav.v,
+                                   state_.fw_nav.v};
     state_.fw_cmd = fixed_wing_autopilot(model_.fw_autopilot, model_.pattern, state_.fw_ap, nav);
   }
 }
@@ -462,6 +465,10 @@ void RecoverySim::coordinate(double dtc, bool full) {
   if (mode == RecoveryMode::kStart && state_.along.active) {
     as = along_track_setpoint(state_.plan, state_.along);
     state_.x_ref = along_track_position(state_.plan, state_.along.t);
+    // The formation lags the open-loop profile (adaptive bias building up, the net trailing on
+    // its cables): a proportional pull of the net's along-track position toward the profile's,
+    // as (8.8) does across the track, so the net is at r_c when the fixed-wing arrives.
+    as.v += model_.along_gain * (state_.x_ref - pbp.x());
     state_.v_along = as.v;
     state_.a_along = as.a;
   } else {
@@ -557,6 +564,9 @@ std::optional<std::string> RecoverySim::step() {
   ++state_.tick;
   state_.t = static_cast<double>(state_.tick) * dt;
   detect_crossing();
+  // The fixed-wing slides toward the middle of the sagging net (body y: across the width).
+  if (state_.caught && model_.catch_slide_tau > 0.0)
+    state_.catch_point_net.y() *= std::exp(-dt / model_.catch_slide_tau);
   if (state_.caught) {
     const Mat3 R = mb_attitude(m, state_.x, model_.net).toRotationMatrix();
     const double stretch = (mb_position(m, state_.x, model_.fw) -
@@ -608,9 +618,9 @@ std::vector<std::string> RecoverySim::columns() const {
   vec("ref.p");
   vec("ref.v");
   vec("ref.a");
-  for (const char* s : {"ref.cross.y", "ref.cross.z", "ref.along", "fw.cross.y", "fw.cross.z",
-                        "fw.along", "net.cross.y", "net.cross.z", "net.along", "sup.mode",
-                        "sup.gain", "sup.time_to_impact"})
+  for (const char* s :
+       {"ref.cross.y", "ref.cross.z", "ref.along", "fw.cross.y", "fw.cross.z", "fw.along",
+        "net.cross.y", "net.cross.z", "net.along", "sup.mode", "sup.gain", "sup.time_to_impact"})
     c.push_back(s);
   vec("wind.v");
   return c;

@@ -168,6 +168,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   w.along.a_max = co.number("a_max", w.along.a_max, positive());
   w.along.v_max = co.number("v_max", w.along.v_max, positive());
   w.along_hold_gain = co.number("hold_gain", w.along_hold_gain, positive());
+  w.along_gain = co.number("along_gain", w.along_gain, non_negative());
   w.along_hold_speed = co.number("hold_speed", w.along_hold_speed, positive());
   w.along_brake = co.number("brake", w.along_brake, positive());
   w.crossing_gate = co.number("crossing_gate", w.crossing_gate, positive());
@@ -213,6 +214,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   Section ca = root.child("catch");
   w.catch_stiffness = ca.number("stiffness", w.catch_stiffness, positive());
   w.catch_damping = ca.number("damping", w.catch_damping, non_negative());
+  w.catch_slide_tau = ca.number("slide_tau", w.catch_slide_tau, non_negative());
   ca.finish();
   Section gr = root.child("ground");
   w.ground_z = gr.number("z", 0.0);
@@ -251,12 +253,12 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
 
   Section fa = root.child("failsafe");
   FailsafeParams& f = w.failsafe;
-  f.battery_min_fraction = fa.number("battery_min_fraction", f.battery_min_fraction,
-                                     in_range(0.0, 1.0));
+  f.battery_min_fraction =
+      fa.number("battery_min_fraction", f.battery_min_fraction, in_range(0.0, 1.0));
   f.weight_limit = fa.number("weight_limit_kg", f.weight_limit, positive());
   f.weight_time = fa.number("weight_time", f.weight_time, positive());
   f.weight_check = fa.boolean("weight_check", true);
-  w.weight_after_catch = fa.boolean("weight_after_catch", false);
+  w.weight_after_catch = fa.boolean("weight_after_catch", w.weight_after_catch);
   f.link_timeout = fa.number("link_timeout", f.link_timeout, positive());
   f.rtk_timeout = fa.number("rtk_timeout", f.rtk_timeout, positive());
   fa.finish();

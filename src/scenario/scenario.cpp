@@ -1,7 +1,5 @@
 #include "scenario/scenario.hpp"
 
-#include "scenario/common.hpp"
-
 #include <fmt/format.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <map>
 #include <numbers>
 
+#include "scenario/common.hpp"
 #include "scenario/platform_scenario.hpp"
 
 namespace slung::scenario {
@@ -42,7 +41,6 @@ void read_wind(Section s, WindParams& w) {
   d.finish();
   s.finish();
 }
-
 
 void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long seed_override) {
   Section sim = root.child("sim");

@@ -53,10 +53,10 @@ const char* recovery_fault_name(RecoveryFaultKind k);
 // receiver bridges with code GPS).
 struct RecoveryFault {
   RecoveryFaultKind kind = RecoveryFaultKind::kPilot;
-  double t = 0.0;          // s, injection time
-  int vehicle = 0;         // 0-based multirotor index; -1: both / all
-  double duration = 1e9;   // s
-  double soc = 0.1;        // battery: state of charge after the fault
+  double t = 0.0;                 // s, injection time
+  int vehicle = 0;                // 0-based multirotor index; -1: both / all
+  double duration = 1e9;          // s
+  double soc = 0.1;               // battery: state of charge after the fault
   Vec3 force = Vec3(0, 0, 30.0);  // overweight: N, {n}
 };
 
@@ -66,7 +66,7 @@ struct RecoverySimModel {
   MultibodyModel mb;
   std::vector<MbUav> uavs;  // two
   int net = 2, fw = 3;
-  std::vector<MbInitialBody> initial;  // uav1, uav2, net (the fw's comes from fw_initial)
+  std::vector<MbInitialBody> initial;        // uav1, uav2, net (the fw's comes from fw_initial)
   double net_width = 5.0, net_height = 3.0;  // m
   DragParams net_drag{0.0, 0.05};
   WindParams wind;
@@ -82,14 +82,16 @@ struct RecoverySimModel {
   FlightPattern pattern;
   FixedWingState fw_initial;
   int fw_initial_leg = 0;
-  GnssParams fw_nav_gnss;  // what its autopilot navigates on (code GPS: default_fix kLost)
-  GnssParams fw_rtk_gnss;  // what it broadcasts (RTK)
+  GnssParams fw_nav_gnss;         // what its autopilot navigates on (code GPS: default_fix kLost)
+  GnssParams fw_rtk_gnss;         // what it broadcasts (RTK)
   DragParams fw_drag{0.0, 0.05};  // after the catch (motor cut, no lift)
 
   // Runway, coordinator, supervisor.
   VirtualRunway runway;
   AlongTrackParams along;
-  double along_hold_gain = 0.5;   // 1/s, along-track position hold outside the start profile
+  double along_hold_gain = 0.5;  // 1/s, along-track position hold outside the start profile
+  // 1/s: during start, v += along_gain (x_profile - x_net); 0 = the profile purely open loop.
+  double along_gain = 0.5;
   double along_hold_speed = 3.0;  // m/s
   double along_brake = 3.0;       // m/s^2, along-track slew (hold, brake after the catch)
   double crossing_gate = 30.0;    // m, plane crossings farther from the net centre are ignored
@@ -105,18 +107,21 @@ struct RecoverySimModel {
 
   // Platform.
   std::array<GnssParams, 2> uav_gnss;
-  double nav_tau = 0.2;  // s, correction time constant of the multirotors' position estimate
+  double nav_tau = 0.2;   // s, correction time constant of the multirotors' position estimate
   NetworkParams network;  // nodes 0: fw, 1: uav1, 2: uav2
   BatteryParams battery;
   std::array<double, 2> battery_soc0{1.0, 1.0};
   FailsafeParams failsafe;
-  bool weight_after_catch = false;  // keep the weight failsafe armed once the fixed-wing is caught
+  bool weight_after_catch = true;  // keep the weight failsafe armed once the fixed-wing is caught
   AbortParams abort;
 
   // Catch and ground.
   double catch_stiffness = 25.0;  // N/m
   double catch_damping = 5.0;     // N s/m
-  double ground_z = 0.0;          // m ({n} z of the ground)
+  // The caught fixed-wing slides across the sagging net toward its middle (the lowest point):
+  // the attachment's across-net coordinate relaxes to 0 with this time constant (s); 0 = stays.
+  double catch_slide_tau = 1.0;
+  double ground_z = 0.0;  // m ({n} z of the ground)
   double ground_stiffness = 2000.0, ground_damping = 100.0, ground_friction = 5.0;
 
   std::vector<RecoveryFault> faults;
@@ -133,21 +138,21 @@ inline constexpr int kMaxRecoveryEvents = 256;
 
 struct RecoveryOutcome {
   int catches = 0, misses = 0;
-  double catch_time = -1.0;          // s
-  CatchResult catch_hit;             // the catch's crossing
-  double catch_rel_speed = 0.0;      // m/s, fixed-wing minus net along the net normal
-  double catch_net_along = 0.0;      // m, net centre's x_p at the catch
+  double catch_time = -1.0;             // s
+  CatchResult catch_hit;                // the catch's crossing
+  double catch_rel_speed = 0.0;         // m/s, fixed-wing minus net along the net normal
+  double catch_net_along = 0.0;         // m, net centre's x_p at the catch
   double first_crossing_centre = -1.0;  // m, centre distance of the first crossing (catch/miss)
-  double last_miss_centre = -1.0;    // m
-  double max_stretch = 0.0;          // m, largest spring stretch after the catch (the net's give)
-  double fault_time = -1.0;          // s, first injected fault
+  double last_miss_centre = -1.0;       // m
+  double max_stretch = 0.0;  // m, largest spring stretch after the catch (the net's give)
+  double fault_time = -1.0;  // s, first injected fault
   const char* fault_what = "";
   AbortReason abort = AbortReason::kNone;
   int abort_vehicle = -1;
-  double abort_time = -1.0;          // s
-  double abort_separation = 0.0;     // m, multirotor distance at the abort
+  double abort_time = -1.0;       // s
+  double abort_separation = 0.0;  // m, multirotor distance at the abort
   int catches_after_abort = 0;
-  bool weight_failsafe = false;      // the overweight condition fired
+  bool weight_failsafe = false;  // the overweight condition fired
 };
 
 struct RecoverySimState {
@@ -176,7 +181,7 @@ struct RecoverySimState {
   std::array<Vec3, 2> p_est{}, v_est{};
   std::array<Message, 2> nb_msg{};  // latest state message from the other multirotor
   std::array<bool, 2> nb_valid{false, false};
-  Message fw_msg;                   // latest fixed-wing message received by uav1
+  Message fw_msg;  // latest fixed-wing message received by uav1
   bool fw_msg_valid = false;
   std::array<double, 2> last_rx{0.0, 0.0};
   std::array<BatteryState, 2> battery{};
