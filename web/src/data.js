@@ -165,16 +165,16 @@ export function entityRank(e) {
 
 export function loadRuns(data) {
   const runs = data.runs.map((r, i) => new Run(r, i));
-  // Two runs of the same scenario get distinct labels.
-  const seen = new Map();
-  for (const r of runs) seen.set(r.name, (seen.get(r.name) || 0) + 1);
-  const count = new Map();
-  for (const r of runs) {
-    if (seen.get(r.name) > 1) {
-      const k = (count.get(r.name) || 0) + 1;
-      count.set(r.name, k);
-      r.label = `${r.name} #${k}`;
-    }
+  // Two runs of the same scenario get distinct labels: by seed when their seeds differ
+  // (a seed comparison), otherwise numbered.
+  const groups = new Map();
+  for (const r of runs) groups.set(r.name, [...(groups.get(r.name) || []), r]);
+  for (const [name, list] of groups) {
+    if (list.length < 2) continue;
+    const seeds = list.map((r) => r.summary.seed);
+    const bySeed = seeds.every((s) => s !== undefined && s !== null) &&
+      new Set(seeds.map(String)).size === list.length;
+    list.forEach((r, k) => { r.label = bySeed ? `${name} seed ${r.summary.seed}` : `${name} #${k + 1}`; });
   }
   return runs;
 }

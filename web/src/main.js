@@ -191,7 +191,10 @@ function start() {
     const next = old ? old.el.nextSibling : null;
     plots.remove(id);
     if (!cols.length) return;
-    plots.add({ id, title: key, ylabel: '', closable: true,
+    // A discrete state with its names in summary.json enums (sup.mode, sup.gain): steps, named.
+    const isEnum = runs.some((r) => Array.isArray((r.summary.enums || {})[key]));
+    plots.add({ id, title: key, ylabel: isEnum ? key : '', closable: true,
+      enumKey: isEnum ? key : undefined,
       onClose: () => {
         for (const c of cols) {
           selected.delete(c);
@@ -201,7 +204,7 @@ function start() {
         updateGroup(key);
       },
       build: (run) => cols.filter((c) => run.has(c))
-        .map((c, k) => ({ label: c, y: run.col(c), ci: k })) }, customEl, next);
+        .map((c, k) => ({ label: c, y: run.col(c), ci: k, stepped: isEnum })) }, customEl, next);
   };
   const browser = signalBrowser(runs, (col, on) => {
     if (on) selected.add(col);
@@ -327,6 +330,7 @@ function start() {
     setCamera,
     bodyPosition: (name, run = 0) => replay.bodyPosition(name, run),
     bodyInfo: (name, run = 0) => replay.bodyInfo(name, run),
+    cableInfo: (name, run = 0) => replay.cableInfo(name, run),
     runwayInfo: (run = 0) => replay.runwayInfo(run),
     camera: () => replay.cameraInfo(),
     canvasStats: () => replay.canvasStats(),

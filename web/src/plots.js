@@ -197,12 +197,81 @@ const SPECS = {
     },
   },
   mode: {
-    title: 'Supervisor mode and events', ylabel: 'sup.mode', kind: 'time', modeAxis: true,
+    title: 'Supervisor mode and events', ylabel: 'sup.mode', kind: 'time', enumKey: 'sup.mode',
     markers: true,
     build: (run) => (run.has('sup.mode')
       ? [{ label: 'sup.mode', y: run.col('sup.mode'), ci: 0, stepped: true }] : []),
   },
+  gain: {
+    title: 'Tracking-generator gain profile (sup.gain)', ylabel: 'sup.gain', kind: 'time',
+    enumKey: 'sup.gain',
+    build: (run) => (run.has('sup.gain')
+      ? [{ label: 'sup.gain', y: run.col('sup.gain'), ci: 0, stepped: true }] : []),
+  },
+  // Chapter 6: coordinated path following (Section 6.4, Figures 6.5-6.8).
+  coordination: {
+    title: 'Coordination error (Figure 6.5): path parameters γ', ylabel: 'γ error (m)',
+    build: (run) => {
+      const g = gammas(run);
+      if (g.length < 2) return [];
+      const n = run.t.length;
+      const spread = new Array(n);
+      const mean = new Array(n);
+      for (let i = 0; i < n; i++) {
+        let lo = Infinity;
+        let hi = -Infinity;
+        let s = 0;
+        let ok = true;
+        for (const { y } of g) {
+          const v = y[i];
+          if (v === null || v === undefined || !Number.isFinite(v)) { ok = false; break; }
+          lo = Math.min(lo, v);
+          hi = Math.max(hi, v);
+          s += v;
+        }
+        spread[i] = ok ? hi - lo : null;
+        mean[i] = ok ? s / g.length : null;
+      }
+      return [{ label: 'max_ij |γ_i − γ_j|', y: spread, ci: 0 },
+        ...g.map(({ e, y }, k) => ({ label: `${e}.ctrl.gamma − mean`, y: diff(y, mean), ci: k + 1,
+          dashed: true }))];
+    },
+  },
+  path_error: {
+    title: 'Path-following error (Figure 6.6)', ylabel: 'error (m)',
+    build: (run) => indexed(run, /^uav\d+$/).filter((e) => run.has(`${e}.ctrl.path_error`))
+      .map((e, k) => ({ label: `${e}.ctrl.path_error`, y: run.col(`${e}.ctrl.path_error`), ci: k })),
+  },
+  load_speed: {
+    title: 'Load speed |load.v| and the speed profile (Figure 6.8)', ylabel: 'speed (m/s)',
+    build: (run) => {
+      const out = [];
+      if (run.hasVec('load.v')) out.push({ label: '|load.v|', y: run.norm('load.v'), ci: 0 });
+      if (run.has('ref.speed') && out.length) {
+        out.push({ label: 'ref.speed', y: run.col('ref.speed'), ci: 0, dashed: true });
+      }
+      return out;
+    },
+  },
 };
+
+// Chapter 6 path parameters uavK.ctrl.gamma, in vehicle order.
+function gammas(run) {
+  return indexed(run, /^uav\d+$/).filter((e) => run.has(`${e}.ctrl.gamma`))
+    .map((e) => ({ e, y: run.col(`${e}.ctrl.gamma`) }));
+}
+
+// Smallest and largest finite value of a plotted series (for tests), null when none.
+function extent(a) {
+  let min = Infinity;
+  let max = -Infinity;
+  for (const v of a) {
+    if (v === null || v === undefined || !Number.isFinite(v)) continue;
+    if (v < min) min = v;
+    if (v > max) max = v;
+  }
+  return max >= min ? { min, max } : { min: null, max: null };
+}
 
 function diff(a, b) {
   return a.map((v, i) => (v === null || b[i] === null || v === undefined || b[i] === undefined
@@ -234,21 +303,36 @@ function crossSpec(c, title, ylabel, fenceKey) {
 
 const SINGLE_LIFT = ['distance', 'position', 'tracking', 'wind', 'angles', 'psd', 'tension'];
 const MULTIBODY = ['tension', 'formation_angles', 'link_error', 'estimates', 'link_distance'];
-const RECOVERY = ['cross_y', 'cross_z', 'relative', 'along', 'mode', 'tension'];
+const RECOVERY = ['cross_y', 'cross_z', 'relative', 'along', 'mode', 'gain', 'tension'];
+const PATH_FOLLOWING = ['coordination', 'path_error', 'load_speed', 'tension'];
 
-// A Chapter 8 run: it logs the net or the fixed-wing.
+// A Chapter 8 run: family "recovery", or (older folders) it logs the net or the fixed-wing.
 export function isRecovery(run) {
-  return run.raw.columns.some((c) => c.startsWith('net.') || c.startsWith('fw.'));
+  return run.family === 'recovery' ||
+    run.raw.columns.some((c) => c.startsWith('net.') || c.startsWith('fw.'));
 }
 
+// A Chapter 6 run: coordinated path following, its vehicles log their path parameter gamma.
+export function isPathFollowing(run) {
+  return run.raw.columns.some((c) => /^uav\d+\.ctrl\.gamma$/.test(c));
+}
+
+// The panel set of one run: Chapter 8, Chapter 6, or by family (both sets when unknown).
+function panelSet(run) {
+  if (isRecovery(run)) return RECOVERY;
+  if (isPathFollowing(run)) return PATH_FOLLOWING;
+  if (run.family === 'single_lift') return SINGLE_LIFT;
+  if (run.family === 'multibody') return MULTIBODY;
+  return [...SINGLE_LIFT, ...MULTIBODY];
+}
+
+// Union of the runs' sets: Chapter 8 first, then Chapter 6, then the others in run order.
 export function defaultPanelIds(runs) {
-  const fams = new Set(runs.map((r) => r.family));
   const ids = [];
   const add = (list) => list.forEach((id) => { if (!ids.includes(id)) ids.push(id); });
-  if (runs.some(isRecovery)) add(RECOVERY);
-  if (fams.has('single_lift')) add(SINGLE_LIFT);
-  if (fams.has('multibody')) add(MULTIBODY);
-  if (!ids.length) add([...SINGLE_LIFT, ...MULTIBODY]);
+  for (const r of runs.filter(isRecovery)) add(panelSet(r));
+  for (const r of runs.filter((x) => !isRecovery(x) && isPathFollowing(x))) add(panelSet(r));
+  for (const r of runs.filter((x) => !isRecovery(x) && !isPathFollowing(x))) add(panelSet(r));
   return ids;
 }
 
@@ -303,7 +387,7 @@ export class Plots {
           if (!hlines.some((x) => x.y === l.y && x.label === l.label)) hlines.push(l);
         }
       }
-      if (spec.modeAxis && !modeNames) modeNames = (run.summary.enums || {})['sup.mode'] || null;
+      if (spec.enumKey && !modeNames) modeNames = (run.summary.enums || {})[spec.enumKey] || null;
       if (spec.markers) {
         for (const ev of run.summary.events || []) {
           if (typeof ev.t !== 'number') continue;
@@ -347,12 +431,13 @@ export class Plots {
     const panel = { id: spec.id, title: spec.title, kind, el, meta, data, u: null, line: null,
       hlines, markers, modeNames };
     const self = this;
-    // Y scale: PSDs on a log axis; the mode timeline on its enum values; limits kept in view.
+    // Y scale: PSDs on a log axis; enum timelines (sup.mode, sup.gain) on their enum values;
+    // limits kept in view.
     let yScale = {};
     let nModes = 0;
     if (kind === 'psd') {
       yScale = { distr: 3 };
-    } else if (spec.modeAxis) {
+    } else if (spec.enumKey) {
       let top = 0;
       for (let k = 1; k < data.length; k++) for (const v of data[k]) if (v > top) top = v;
       nModes = Math.max(modeNames ? modeNames.length : 0, Math.round(top) + 1, 1);
@@ -374,7 +459,7 @@ export class Plots {
       extraAxes.push({ scale: 'kgf', side: 1, label: 'kgf', labelSize: 20, size: 52,
         grid: { show: false }, values: (u, vals) => vals.map((v) => fmtNum(v, 3)) });
     }
-    const modeAxis = spec.modeAxis ? {
+    const modeAxis = spec.enumKey ? {
       size: 84,
       splits: () => Array.from({ length: nModes }, (_, k) => k),
       values: (u, vals) => vals.map((v) => (modeNames && modeNames[v] !== undefined
@@ -602,8 +687,8 @@ export class Plots {
     return [...this.panels.values()].map((p) => ({
       id: p.id, title: p.title, kind: p.kind, x: [p.u.scales.x.min, p.u.scales.x.max],
       y: [p.u.scales.y.min, p.u.scales.y.max],
-      series: p.meta.map((m) => ({ label: m.label, run: m.run, points: m.points,
-        stepped: m.stepped, dash: m.dash || null })),
+      series: p.meta.map((m, k) => ({ label: m.label, run: m.run, points: m.points,
+        stepped: m.stepped, dash: m.dash || null, ...extent(p.data[k + 1]) })),
       axes: p.u.axes.slice(1).map((a) => a.label || ''),
       hlines: p.hlines.map((l) => ({ y: l.y, label: l.label })),
       markers: p.markers.map((m) => ({ t: m.t, kind: m.kind, run: m.run })),

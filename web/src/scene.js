@@ -23,6 +23,27 @@ function attitudeQuaternion(roll, pitch, yaw, out) {
   return out.setFromRotationMatrix(Rt);
 }
 
+// A body's attitude at a located time: the logged ZYX angles of the two neighbouring rows,
+// blended on the rotation (slerp), so the drawn pose follows the log between samples (a net
+// corner 2.9 m from the centre turning at 1 rad/s moves 6 cm between 50 Hz rows) and never
+// blends across the ±pi wrap of yaw. A missing neighbour falls back to the nearest row.
+const Q1 = new THREE.Quaternion();
+function interpolatedAttitude(run, e, loc, out) {
+  const cols = ['roll', 'pitch', 'yaw'].map((c) => run.col(`${e}.att.${c}`));
+  const row = (i) => cols.map((c) => c[i]);
+  const ok = (a) => a.every((v) => v !== null && v !== undefined && Number.isFinite(v));
+  const a = row(loc.i);
+  const b = loc.f > 0 && loc.i + 1 < cols[0].length ? row(loc.i + 1) : null;
+  if (ok(a) && b && ok(b)) {
+    attitudeQuaternion(a[0], a[1], a[2], out);
+    attitudeQuaternion(b[0], b[1], b[2], Q1);
+    return out.slerp(Q1, loc.f);
+  }
+  const n = loc.f > 0.5 && b ? b : a;
+  if (ok(n)) return attitudeQuaternion(n[0], n[1], n[2], out);
+  return out;
+}
+
 // Tension colour map (blue -> cyan -> green -> yellow -> red); grey for a slack cable.
 const STOPS = [[0, [0.19, 0.33, 0.85]], [0.25, [0.1, 0.7, 0.9]], [0.5, [0.2, 0.75, 0.3]],
   [0.75, [0.95, 0.8, 0.1]], [1, [0.85, 0.15, 0.1]]];
@@ -493,8 +514,7 @@ export class Replay {
         nedToThree(run.at(`${e}.p.x`, loc), run.at(`${e}.p.y`, loc), run.at(`${e}.p.z`, loc),
           body.obj.position);
         if (body.att) {
-          attitudeQuaternion(run.nearest(`${e}.att.roll`, loc), run.nearest(`${e}.att.pitch`, loc),
-            run.nearest(`${e}.att.yaw`, loc), body.obj.quaternion);
+          interpolatedAttitude(run, e, loc, body.obj.quaternion);
         } else if (body.velAtt) {
           const a = attitudeFromVelocity(run.at(`${e}.v.x`, loc), run.at(`${e}.v.y`, loc),
             run.at(`${e}.v.z`, loc));
@@ -685,6 +705,18 @@ export class Replay {
         threeToNed(new THREE.Vector3(...c).applyMatrix4(o.matrixWorld)));
     }
     return out;
+  }
+
+  // A drawn cable (for tests): its NED ends and whether it is drawn slack (grey).
+  cableInfo(name, runIndex = 0) {
+    if (!this.renderer) return null;
+    const view = this.views[runIndex];
+    const c = view && view.cables.find((x) => x.name === name);
+    if (!c) return null;
+    const m = c.mesh;
+    const half = new THREE.Vector3(0, 0.5 * m.scale.y, 0).applyQuaternion(m.quaternion);
+    return { a: threeToNed(m.position.clone().sub(half)), b: threeToNed(m.position.clone().add(half)),
+      slack: m.material.color.equals(SLACK) };
   }
 
   // Runway objects as drawn (for tests): NED centres, sizes, heading.
