@@ -442,3 +442,30 @@ TEST(Multibody, DegenerateConstraints) {
   EXPECT_NEAR(s.workspace().cable[0].tension, 0.25 * 9.81, 1e-9);
   EXPECT_LT((mb_position(s.model().mb, s.state().x, 1) - Vector3d(0, 0, -5.8)).norm(), 1e-9);
 }
+
+// Resting contact: a rigid cable marked slack but at its length (within taut_gap) with the load
+// at rest is taken back into the active set at the next step and holds the load, with no free
+// fall and no snap; with the rule switched off (taut_gap = 0) the same start snaps.
+TEST(Multibody, RestingContactRetakesANearlyTautCable) {
+  for (const double gap : {1e-4, 0.0}) {
+    // The multirotor's force holds both bodies: 2.5 kg + the 0.25 kg load.
+    MultibodySimModel w = single_lift_mb(1e-2, 2.0, Vector3d(0, 0, -2.75 * 9.81));
+    w.mb.taut_gap = gap;
+    w.mb.cables[0].length = 2.0;
+    w.initial[0].p = Vector3d(0, 0, -10);
+    w.initial[1].p = Vector3d(0, 0, -10 + 2.0 - 5e-5);  // 50 um short of taut
+    w.initially_slack = {true};
+    MultibodySim s(w, 1);
+    while (!s.done()) ASSERT_FALSE(s.step().has_value());
+    const Vector3d v_load = mb_velocity(s.model().mb, s.state().x, 1);
+    std::printf("[measured] resting contact, taut_gap %g: %ld snaps in 2 s, load speed %.2e m/s\n",
+                gap, s.state().snaps, v_load.norm());
+    if (gap > 0) {
+      EXPECT_EQ(s.state().snaps, 0);
+      EXPECT_TRUE(s.state().active[0]);
+      EXPECT_LT(v_load.norm(), 1e-6);
+    } else {
+      EXPECT_GE(s.state().snaps, 1);
+    }
+  }
+}
