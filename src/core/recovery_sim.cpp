@@ -74,7 +74,12 @@ RecoverySim::RecoverySim(const RecoverySimModel& model, std::uint64_t seed)
   }
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    gnss_[ku].init(model_.uav_gnss[ku], dt, mix(seed, 10 + ku));
+    VehicleSensorParams sp = model_.uav_sensors;
+    sp.gnss = model_.uav_gnss[ku];
+    if (sp.nav.history <= sp.gnss.latency + sp.gnss.period)
+      sp.nav.history = sp.gnss.latency + 3.0 * sp.gnss.period;
+    agents_[ku].init(sp, dt, mix(seed, 10 + ku), mb_position(model_.mb, state_.x, k),
+                     mb_velocity(model_.mb, state_.x, k));
     inbox_[ku].init(128);
     battery_init(model_.battery, state_.battery[ku], model_.battery_soc0[ku]);
     const MbUav& u = model_.uavs[ku];
@@ -234,14 +239,18 @@ void RecoverySim::sense(double dt) {
   const double t = state_.t;
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
+    // The multirotor's agent: GNSS, IMU (the accelerations of the last dynamics evaluation),
+    // telemetry, navigation.
     PlatformTruth tr;
     tr.p = mb_position(m, state_.x, k);
     tr.v = mb_velocity(m, state_.x, k);
-    GnssSample s;
-    if (gnss_[ku].step(t, tr, s)) {
-      state_.gnss[ku] = s;
-      state_.gnss_valid[ku] = true;
-    }
+    tr.a = ws_.acc.segment<3>(m.v_off[ku]);
+    tr.R = mb_attitude(m, state_.x, k).toRotationMatrix();
+    tr.omega_b = mb_body_rate(m, state_.x, k);
+    tr.tension = state_.cable_force_meas[ku].norm();
+    agents_[ku].sense(t, tr);
+    state_.gnss_valid[ku] = agents_[ku].gnss_samples() > 0;
+    state_.gnss[ku].fix = agents_[ku].measurement().fix;
   }
   if (!state_.caught) {
     PlatformTruth tr;
@@ -303,15 +312,10 @@ void RecoverySim::control() {
   // (the on-board latency handling), velocity from the autopilot.
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    const Vec3 v = mb_velocity(m, state_.x, k);
+    // The agent's navigation estimate (IMU + delayed GNSS, code-GPS fallback).
+    const Vec3 v = agents_[ku].measurement().v;
     state_.v_est[ku] = v;
-    // Predicted with the velocity, corrected toward the extrapolated GNSS fix with time
-    // constant nav_tau (smooths code-GPS noise when RTK is lost; RTK noise is centimetres).
-    state_.p_est[ku] += dtc * v;
-    if (state_.gnss_valid[ku]) {
-      const Vec3 meas = state_.gnss[ku].p + (t - state_.gnss[ku].t_meas) * state_.gnss[ku].v;
-      state_.p_est[ku] += std::min(1.0, dtc / model_.nav_tau) * (meas - state_.p_est[ku]);
-    }
+    state_.p_est[ku] = agents_[ku].measurement().p;
     Message msg;
     msg.type = MessageType::kState;
     msg.from = k + 1;

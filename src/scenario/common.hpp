@@ -22,9 +22,9 @@ void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long see
 void read_multirotor(Section& uav, MultirotorParams& mr, AutopilotParams& ap_out);
 // Fails at `key` unless period is a whole multiple of dt.
 void check_period(Section& s, const std::string& key, double period, double dt);
-// sensors.period only / sensors.* with the on-board sensor keys (platform_scenario.hpp).
-void read_sensors_and_log(Section& root, SimRates& r);
-void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs);
+// sensors.* with the on-board sensor keys (platform_scenario.hpp).
+void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs,
+                          bool with_gnss = true);
 void read_log(Section& root, SimRates& r);
 MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def);
 

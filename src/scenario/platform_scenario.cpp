@@ -22,33 +22,35 @@ void timing(Section& s, double& period, double& latency, double dt) {
 
 }  // namespace
 
-void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt) {
+void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt, bool with_gnss) {
   const std::string prof =
       s.choice("profile", p.perfect ? "perfect" : "onboard", {"perfect", "onboard"});
   p.perfect = prof == "perfect";
-  Section g = s.child("gnss");
-  timing(g, p.gnss.period, p.gnss.latency, dt);
-  p.gnss.sigma_p_fix = g.number("sigma_p_fix", p.gnss.sigma_p_fix, non_negative());
-  p.gnss.sigma_p_float = g.number("sigma_p_float", p.gnss.sigma_p_float, non_negative());
-  p.gnss.sigma_p_code = g.number("sigma_p_code", p.gnss.sigma_p_code, non_negative());
-  p.gnss.code_bias_sigma = g.vec3("code_bias_sigma", p.gnss.code_bias_sigma, non_negative());
-  p.gnss.code_bias_tau = g.number("code_bias_tau", p.gnss.code_bias_tau, positive());
-  p.gnss.sigma_v_rtk = g.number("sigma_v_rtk", p.gnss.sigma_v_rtk, non_negative());
-  p.gnss.sigma_v_code = g.number("sigma_v_code", p.gnss.sigma_v_code, non_negative());
-  p.gnss.default_fix = fix_of(g.choice("fix", "fix", {"fix", "float", "lost"}));
-  std::vector<Section> iv = g.list("intervals");
-  if (!iv.empty()) p.gnss.intervals.clear();
-  for (Section& i : iv) {
-    GnssFixInterval f;
-    f.start = i.number("start", 0.0, non_negative());
-    f.end = i.number("end", f.start, non_negative());
-    if (f.end < f.start)
-      i.fail("end", fmt::format("must be >= start = {} (got {})", f.start, f.end));
-    f.fix = fix_of(i.choice("fix", "lost", {"fix", "float", "lost"}));
-    i.finish();
-    p.gnss.intervals.push_back(f);
+  if (with_gnss) {
+    Section g = s.child("gnss");
+    timing(g, p.gnss.period, p.gnss.latency, dt);
+    p.gnss.sigma_p_fix = g.number("sigma_p_fix", p.gnss.sigma_p_fix, non_negative());
+    p.gnss.sigma_p_float = g.number("sigma_p_float", p.gnss.sigma_p_float, non_negative());
+    p.gnss.sigma_p_code = g.number("sigma_p_code", p.gnss.sigma_p_code, non_negative());
+    p.gnss.code_bias_sigma = g.vec3("code_bias_sigma", p.gnss.code_bias_sigma, non_negative());
+    p.gnss.code_bias_tau = g.number("code_bias_tau", p.gnss.code_bias_tau, positive());
+    p.gnss.sigma_v_rtk = g.number("sigma_v_rtk", p.gnss.sigma_v_rtk, non_negative());
+    p.gnss.sigma_v_code = g.number("sigma_v_code", p.gnss.sigma_v_code, non_negative());
+    p.gnss.default_fix = fix_of(g.choice("fix", "fix", {"fix", "float", "lost"}));
+    std::vector<Section> iv = g.list("intervals");
+    if (!iv.empty()) p.gnss.intervals.clear();
+    for (Section& i : iv) {
+      GnssFixInterval f;
+      f.start = i.number("start", 0.0, non_negative());
+      f.end = i.number("end", f.start, non_negative());
+      if (f.end < f.start)
+        i.fail("end", fmt::format("must be >= start = {} (got {})", f.start, f.end));
+      f.fix = fix_of(i.choice("fix", "lost", {"fix", "float", "lost"}));
+      i.finish();
+      p.gnss.intervals.push_back(f);
+    }
+    g.finish();
   }
-  g.finish();
   Section im = s.child("imu");
   timing(im, p.imu.period, p.imu.latency, dt);
   p.imu.accel_sigma = im.number("accel_sigma", p.imu.accel_sigma, non_negative());

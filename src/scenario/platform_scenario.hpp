@@ -10,7 +10,8 @@ namespace slung::scenario {
 
 // Reads profile, gnss, imu, telemetry, load_cell and nav keys of `s` into p (values already in
 // p are the defaults, so a vehicle's section refines the scenario-wide one). dt: physics step.
-void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt);
+// with_gnss = false: the family configures the receivers elsewhere (model: recovery).
+void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt, bool with_gnss = true);
 
 // The `links` section for n vehicles: `type: instant` (default) or `radio` with latency, TDMA
 // slot, loss and outages.

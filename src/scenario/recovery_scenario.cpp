@@ -226,12 +226,14 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   read_wind(root.child("wind"), w.wind);
 
   // Sensors: load cells (sensors.period), the multirotors' RTK receivers.
-  read_sensors_and_log(root, w.rates);
+  // The multirotors' agents: IMU, telemetry and navigation from sensors.* (the receivers are
+  // gnss.* below, with their scripted RTK losses).
+  w.uav_sensors.perfect = false;
+  read_sensors_and_log(root, w.rates, w.uav_sensors, false);
   for (GnssParams& gp : w.uav_gnss) gp = GnssParams{};
   {
     GnssParams gp;
     Section gs = root.child("gnss");
-    w.nav_tau = gs.number("nav_tau", w.nav_tau, positive());
     read_gnss(gs, gp, dt);
     w.uav_gnss = {gp, gp};
   }

@@ -164,20 +164,12 @@ void read_controller(Section c, SingleLiftModel& m) {
 
 }  // namespace
 
-// Only the sensor grid (families with their own sensor models, e.g. model: recovery).
-void read_sensors_and_log(Section& root, SimRates& r) {
-  Section sens = root.child("sensors");
-  r.sensor_period = sens.number("period", 0.01, positive());
-  check_period(sens, "period", r.sensor_period, r.dt);
-  sens.finish();
-}
-
 // The sensor grid of the perfect profile, and the scenario-wide on-board sensors.
-void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs) {
+void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs, bool with_gnss) {
   Section sens = root.child("sensors");
   r.sensor_period = sens.number("period", 0.01, positive());
   check_period(sens, "period", r.sensor_period, r.dt);
-  read_vehicle_sensors(sens, vs, r.dt);
+  read_vehicle_sensors(sens, vs, r.dt, with_gnss);
   sens.finish();
 }
 

@@ -35,6 +35,7 @@
 #include "slung/guidance/net_catch.hpp"
 #include "slung/platform/links.hpp"
 #include "slung/platform/sensors.hpp"
+#include "slung/sim/agent.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/multibody_sim.hpp"
 #include "slung/sim/scheduler.hpp"
@@ -107,7 +108,9 @@ struct RecoverySimModel {
 
   // Platform.
   std::array<GnssParams, 2> uav_gnss;
-  double nav_tau = 0.2;   // s, correction time constant of the multirotors' position estimate
+  // Each multirotor's agent (sim/agent.hpp): IMU, telemetry, navigation (fused by default) on
+  // top of its receiver uav_gnss[k]; the load cells are the sim's mean cable force.
+  VehicleSensorParams uav_sensors;
   NetworkParams network;  // nodes 0: fw, 1: uav1, 2: uav2
   BatteryParams battery;
   std::array<double, 2> battery_soc0{1.0, 1.0};
@@ -216,6 +219,7 @@ struct RecoverySimState {
 
 class RecoverySim {
  public:
+  const VehicleAgent& agent(int k) const { return agents_[static_cast<std::size_t>(k)]; }
   // Throws std::invalid_argument on an invalid sensor or network configuration.
   RecoverySim(const RecoverySimModel& model, std::uint64_t seed);
 
@@ -258,7 +262,7 @@ class RecoverySim {
   MbLoads loads_;
   MbVector dx_;
   RkBuffers<MbVector> buf_;
-  std::array<GnssReceiver, 2> gnss_;
+  std::array<VehicleAgent, 2> agents_;
   GnssReceiver fw_nav_gnss_, fw_rtk_gnss_;
   Network net_;
   std::array<Inbox, 2> inbox_;
