@@ -1,5 +1,6 @@
 add_executable(slung_bench slung_bench.cpp)
-target_link_libraries(slung_bench PRIVATE slung_core benchmark::benchmark slung_warnings)
+# slung_io for the bundled scenarios (SLUNG_SCENARIO_DIR) and their reader.
+target_link_libraries(slung_bench PRIVATE slung_io benchmark::benchmark slung_warnings)
 set_target_properties(slung_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Optional, benchmark-only: Debian's libmujoco-dev steps the same systems for comparison.
 # (Its CMake package names a missing qhull include folder, so the library is found directly.)

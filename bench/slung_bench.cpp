@@ -11,7 +11,11 @@
 #include <mujoco/mujoco.h>
 #endif
 
+#include <memory>
+
+#include "scenario/scenario.hpp"
 #include "slung/sim/multibody_sim.hpp"
+#include "slung/sim/recovery_sim.hpp"
 #include "slung/sim/single_lift_sim.hpp"
 
 namespace {
@@ -145,6 +149,47 @@ void multibody_rigid(benchmark::State& st) {
   slung::MultibodySim sim(ring_model(static_cast<int>(st.range(0)), true), 1);
   run_steps(st, sim);
 }
+
+// A bundled scenario stepped from its start (a fresh world whenever it ends, outside the
+// timing). Items processed = physics steps.
+template <class Sim, class Model>
+void run_scenario(benchmark::State& st, const Model& m, std::uint64_t seed) {
+  auto sim = std::make_unique<Sim>(m, seed);
+  long steps = 0;
+  for (auto _ : st) {
+    for (int i = 0; i < 500; ++i) {
+      if (sim->done()) {
+        st.PauseTiming();
+        sim = std::make_unique<Sim>(m, seed);
+        st.ResumeTiming();
+      }
+      benchmark::DoNotOptimize(sim->step());
+    }
+    steps += 500;
+  }
+  st.SetItemsProcessed(steps);
+}
+slung::scenario::Scenario bundled(const char* name) {
+  return slung::scenario::load_scenario(std::string(SLUNG_SCENARIO_DIR) + "/" + name + ".yaml", {});
+}
+// Ch. 6: three multirotors, coordinated path following (AD path generator), RK4 at 100 Hz.
+void ch6_circle(benchmark::State& st) {
+  const auto sc = bundled("ch6_circle");
+  run_scenario<slung::MultibodySim>(st, sc.multibody, sc.seed);
+}
+// Ch. 7 Design 2 with every vehicle on its own RTK/IMU agent (fused navigation), 1 kHz.
+void ch7_design2_rtk_fused(benchmark::State& st) {
+  const auto sc = bundled("ch7_design2_rtk_fused");
+  run_scenario<slung::MultibodySim>(st, sc.multibody, sc.seed);
+}
+// Ch. 8: two multirotors, the net, the fixed-wing, supervisor and failsafes, 500 Hz.
+void ch8_recovery(benchmark::State& st) {
+  const auto sc = bundled("ch8_recovery");
+  run_scenario<slung::RecoverySim>(st, sc.recovery, sc.seed);
+}
+BENCHMARK(ch6_circle);
+BENCHMARK(ch7_design2_rtk_fused);
+BENCHMARK(ch8_recovery);
 
 BENCHMARK(single_lift_open);
 BENCHMARK(single_lift_closed);
