@@ -271,3 +271,32 @@ TEST(Scenario, PlatformKeysChecked) {
   e = error_of(replace(t2, "{start: 30.0, end: 30.3}", "{start: 30.0, end: 29.0}"));
   EXPECT_NE(e.find("key 'links.outages[0].end': must be >= start"), std::string::npos) << e;
 }
+
+// Sensors are set for every vehicle and refined per vehicle (uavs[k].sensors).
+TEST(Scenario, PerVehicleSensorsRefineTheScenarioWide) {
+  const Scenario sc =
+      load_scenario(std::string(SLUNG_SCENARIO_DIR) + "/ch7_design2_rtk_fused.yaml",
+                    {"uavs[1].sensors.nav.mode=raw", "uavs[2].sensors.gnss.latency=0.1"});
+  ASSERT_EQ(sc.multibody.sensors.size(), 3u);
+  EXPECT_FALSE(sc.multibody.sensors[0].perfect);
+  EXPECT_EQ(sc.multibody.sensors[0].nav.mode, slung::NavMode::kFused);
+  EXPECT_EQ(sc.multibody.sensors[1].nav.mode, slung::NavMode::kRaw);
+  EXPECT_DOUBLE_EQ(sc.multibody.sensors[1].gnss.latency, 0.2);
+  EXPECT_DOUBLE_EQ(sc.multibody.sensors[2].gnss.latency, 0.1);
+  EXPECT_EQ(sc.multibody.sensors[2].nav.mode, slung::NavMode::kFused);
+  // List items are addressed as the error messages print them; bad indices are named.
+  const std::string f = std::string(SLUNG_SCENARIO_DIR) + "/ch7_design2.yaml";
+  EXPECT_DOUBLE_EQ(load_scenario(f, {"uavs[2].mass=2.5"}).multibody.uavs[2].params.mass, 2.5);
+  EXPECT_DOUBLE_EQ(load_scenario(f, {"uavs[2].mass=2.5"}).multibody.uavs[1].params.mass, 2.0);
+  for (const auto& [set, msg] : std::vector<std::pair<std::string, std::string>>{
+           {"uavs[3].mass=2", "'uavs' has 3 items (index 3 given)"},
+           {"uavs[x].mass=2", "bad list index in 'uavs[x]'"},
+           {"sim[0].dt=0.01", "'sim' is not a list"}}) {
+    try {
+      load_scenario(f, {set});
+      ADD_FAILURE() << set;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(msg), std::string::npos) << e.what();
+    }
+  }
+}

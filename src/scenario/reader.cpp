@@ -291,18 +291,51 @@ void apply_override(YAML::Node& root, const std::string& assignment, Source& src
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
+  // A part may index a list: "uavs[1]" (0-based, as the error messages print it).
+  const auto split = [&](const std::string& part, std::string& name) {
+    const auto lb = part.find('[');
+    name = part.substr(0, lb);
+    if (lb == std::string::npos) return -1L;
+    const auto rb = part.find(']', lb);
+    const std::string idx = part.substr(lb + 1, rb == std::string::npos ? rb : rb - lb - 1);
+    if (rb != part.size() - 1 || idx.empty() ||
+        idx.find_first_not_of("0123456789") != std::string::npos)
+      throw ScenarioError(fmt::format("--set {}: bad list index in '{}'", assignment, part));
+    return std::stol(idx);
+  };
+  const auto element = [&](YAML::Node list, const std::string& name, long idx) {
+    if (!list.IsSequence())
+      throw ScenarioError(fmt::format("--set {}: '{}' is not a list", assignment, name));
+    if (idx >= static_cast<long>(list.size()))
+      throw ScenarioError(fmt::format("--set {}: '{}' has {} items (index {} given)", assignment,
+                                      name, list.size(), idx));
+    return list[static_cast<std::size_t>(idx)];
+  };
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
+    std::string name;
+    const long idx = split(parts[i], name);
+    YAML::Node next = chain.back()[name];
+    // (YAML::Node assignment writes through; reset() rebinds the handle.)
+    if (idx >= 0) next.reset(element(next, name, idx));
     if (next.IsDefined() && !next.IsNull() && !next.IsMap())
       throw ScenarioError(fmt::format("--set {}: '{}' is not a mapping", assignment, parts[i]));
     if (!next.IsDefined() || next.IsNull()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
+      if (idx >= 0)
+        throw ScenarioError(fmt::format("--set {}: '{}' is not a mapping", assignment, parts[i]));
+      chain.back()[name] = YAML::Node(YAML::NodeType::Map);
+      next.reset(chain.back()[name]);
     }
     chain.push_back(next);
   }
-  chain.back()[parts.back()] = value;
+  std::string last;
+  const long idx = split(parts.back(), last);
+  if (idx >= 0) {
+    YAML::Node list = chain.back()[last];
+    element(list, last, idx) = value;
+  } else {
+    chain.back()[last] = value;
+  }
   src.overrides.insert(key);
 }
 
