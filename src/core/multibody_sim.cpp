@@ -4,6 +4,38 @@
 
 namespace slung {
 
+void add_multirotor_loads(const MultibodyModel& m, const MbVector& x, const MbUav& u,
+                          const Vec3& F_cmd, const AutopilotSetpoint& sp, const Vec3& W,
+                          MbLoads& out) {
+  const Quat q = mb_attitude(m, x, u.body);
+  const Vec3 w = mb_body_rate(m, x, u.body);
+  Vec3 thrust;
+  if (u.autopilot.mode == AutopilotMode::kIdealForce) {
+    // (3.23): the force is applied exactly; the attitude is free (cable torques, damping).
+    thrust = F_cmd;
+  } else {
+    thrust = rotor_force(q, autopilot_thrust(u.params, sp, q));
+    out.torque[u.body] += autopilot_torque(u.autopilot, u.params, q, w, sp.q_d);
+  }
+  out.force[u.body] += thrust + drag_force(u.params.drag, W - mb_velocity(m, x, u.body));
+  out.torque[u.body] -= u.angular_damping * w;
+}
+
+Vec3 cable_force_on(const MultibodyModel& m, const MbWorkspace& ws, int body, double scale_tension,
+                    double scale_impulse) {
+  Vec3 f = Vec3::Zero();
+  for (std::size_t i = 0; i < m.cables.size(); ++i) {
+    const CableSpec& c = m.cables[i];
+    const CableInfo& ci = ws.cable[i];
+    if (ci.length <= 0) continue;
+    const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;  // from end a toward end b
+    const double amount = scale_tension * ci.tension + scale_impulse * ci.impulse;
+    if (c.body_a == body) f += amount * dir;
+    if (c.body_b == body) f -= amount * dir;
+  }
+  return f;
+}
+
 MultibodySim::MultibodySim(const MultibodySimModel& model, std::uint64_t seed)
     : model_(model), div_(make_dividers(model.rates)) {
   model_.mb.finalize();
@@ -101,22 +133,8 @@ void MultibodySim::loads(double t, const MbVector& x, MbLoads& out) const {
     out.force[b].setZero();
     out.torque[b].setZero();
   }
-  for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
-    const MbUav& u = model_.uavs[k];
-    const Quat q = mb_attitude(m, x, u.body);
-    const Vec3 w = mb_body_rate(m, x, u.body);
-    const Vec3 v = mb_velocity(m, x, u.body);
-    Vec3 thrust;
-    if (u.autopilot.mode == AutopilotMode::kIdealForce) {
-      // (3.23): the force is applied exactly; the attitude is free (cable torques, damping).
-      thrust = state_.F_cmd[k];
-    } else {
-      thrust = rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q));
-      out.torque[u.body] += autopilot_torque(u.autopilot, u.params, q, w, state_.setpoint[k].q_d);
-    }
-    out.force[u.body] += thrust + drag_force(u.params.drag, W - v);
-    out.torque[u.body] -= u.angular_damping * w;
-  }
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k)
+    add_multirotor_loads(m, x, model_.uavs[k], state_.F_cmd[k], state_.setpoint[k], W, out);
   if (model_.load >= 0)
     out.force[model_.load] += drag_force(model_.load_drag, W - mb_velocity(m, x, model_.load));
 }
@@ -124,21 +142,6 @@ void MultibodySim::loads(double t, const MbVector& x, MbLoads& out) const {
 void MultibodySim::derivative(double t, const MbVector& x, MbVector& dx) {
   loads(t, x, loads_);
   mb_derivative(model_.mb, ws_, x, loads_, dx, state_.active, false);
-}
-
-void MultibodySim::cable_force_now(int u, double scale_tension, double scale_impulse,
-                                   Vec3& f) const {
-  const MultibodyModel& m = model_.mb;
-  f.setZero();
-  for (std::size_t i = 0; i < m.cables.size(); ++i) {
-    const CableSpec& c = m.cables[i];
-    const CableInfo& ci = ws_.cable[i];
-    if (ci.length <= 0) continue;
-    const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;  // from end a toward end b
-    const double amount = scale_tension * ci.tension + scale_impulse * ci.impulse;
-    if (c.body_a == model_.uavs[u].body) f += amount * dir;
-    if (c.body_b == model_.uavs[u].body) f -= amount * dir;
-  }
 }
 
 void MultibodySim::receive() {
@@ -168,7 +171,7 @@ void MultibodySim::sense_and_control() {
     // instantaneous force.
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
       Vec3 f = state_.cable_force_int[u] / std::max(state_.cable_int_time, 1e-12);
-      if (state_.cable_int_time == 0.0) cable_force_now(static_cast<int>(u), 1.0, 0.0, f);
+      if (state_.cable_int_time == 0.0) f = cable_force_on(m, ws_, model_.uavs[u].body, 1.0, 0.0);
       state_.cable_force_meas[u] = f;
       state_.cable_force_int[u].setZero();
       // IMU: the acceleration of the last dynamics evaluation.
@@ -316,9 +319,7 @@ std::optional<std::string> MultibodySim::step() {
   mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
   // Load-cell integrals: tension over the step (rectangle rule at the step start).
   for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
-    Vec3 f_now;
-    cable_force_now(static_cast<int>(u), dt, 0.0, f_now);
-    state_.cable_force_int[u] += f_now;
+    state_.cable_force_int[u] += cable_force_on(m, ws_, model_.uavs[u].body, dt, 0.0);
   }
   state_.cable_int_time += dt;
   const auto f = [this](double t, const MbVector& x, MbVector& dx) { derivative(t, x, dx); };
@@ -333,9 +334,7 @@ std::optional<std::string> MultibodySim::step() {
   if (snapped > 0) {
     state_.snaps += snapped;
     for (std::size_t u = 0; u < model_.uavs.size(); ++u) {
-      Vec3 f_imp;
-      cable_force_now(static_cast<int>(u), 0.0, 1.0, f_imp);
-      state_.cable_force_int[u] += f_imp;
+      state_.cable_force_int[u] += cable_force_on(m, ws_, model_.uavs[u].body, 0.0, 1.0);
     }
   }
   wind_advance(model_.wind, state_.wind, dt);

@@ -153,20 +153,8 @@ void RecoverySim::loads(double t, const MbVector& x, MbLoads& out) const {
     out.force[b].setZero();
     out.torque[b].setZero();
   }
-  for (std::size_t k = 0; k < 2; ++k) {
-    const MbUav& u = model_.uavs[k];
-    const Quat q = mb_attitude(m, x, u.body);
-    const Vec3 w = mb_body_rate(m, x, u.body);
-    Vec3 thrust;
-    if (u.autopilot.mode == AutopilotMode::kIdealForce) {
-      thrust = state_.F_cmd[k];
-    } else {
-      thrust = rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q));
-      out.torque[u.body] += autopilot_torque(u.autopilot, u.params, q, w, state_.setpoint[k].q_d);
-    }
-    out.force[u.body] += thrust + drag_force(u.params.drag, W - mb_velocity(m, x, u.body));
-    out.torque[u.body] -= u.angular_damping * w;
-  }
+  for (std::size_t k = 0; k < 2; ++k)
+    add_multirotor_loads(m, x, model_.uavs[k], state_.F_cmd[k], state_.setpoint[k], W, out);
   const int n = model_.net;
   const Vec3 pn = mb_position(m, x, n), vn = mb_velocity(m, x, n);
   out.force[n] += drag_force(model_.net_drag, W - vn) + ground_force(model_, pn, vn);
@@ -191,21 +179,6 @@ void RecoverySim::loads(double t, const MbVector& x, MbLoads& out) const {
 void RecoverySim::derivative(double t, const MbVector& x, MbVector& dx) {
   loads(t, x, loads_);
   mb_derivative(model_.mb, ws_, x, loads_, dx, state_.active, false);
-}
-
-void RecoverySim::cable_force_now(int u, double scale_tension, double scale_impulse,
-                                  Vec3& f) const {
-  const MultibodyModel& m = model_.mb;
-  f.setZero();
-  for (std::size_t i = 0; i < m.cables.size(); ++i) {
-    const CableSpec& c = m.cables[i];
-    const CableInfo& ci = ws_.cable[i];
-    if (ci.length <= 0) continue;
-    const Vec3 dir = (ci.end_b - ci.end_a) / ci.length;
-    const double amount = scale_tension * ci.tension + scale_impulse * ci.impulse;
-    if (c.body_a == model_.uavs[static_cast<std::size_t>(u)].body) f += amount * dir;
-    if (c.body_b == model_.uavs[static_cast<std::size_t>(u)].body) f -= amount * dir;
-  }
 }
 
 void RecoverySim::add_event(const char* kind, const char* what, double value) {
@@ -277,7 +250,8 @@ void RecoverySim::sense(double dt) {
   if (state_.tick % div_.sensor_every == 0) {
     for (std::size_t u = 0; u < 2; ++u) {
       Vec3 f = state_.cable_force_int[u] / std::max(state_.cable_int_time, 1e-12);
-      if (state_.cable_int_time == 0.0) cable_force_now(static_cast<int>(u), 1.0, 0.0, f);
+      if (state_.cable_int_time == 0.0)
+        f = cable_force_on(model_.mb, ws_, model_.uavs[u].body, 1.0, 0.0);
       state_.cable_force_meas[u] = f;
       state_.cable_force_int[u].setZero();
     }
@@ -540,9 +514,7 @@ std::optional<std::string> RecoverySim::step() {
   loads(state_.t, state_.x, loads_);
   mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
   for (std::size_t u = 0; u < 2; ++u) {
-    Vec3 f_now;
-    cable_force_now(static_cast<int>(u), dt, 0.0, f_now);
-    state_.cable_force_int[u] += f_now;
+    state_.cable_force_int[u] += cable_force_on(m, ws_, model_.uavs[u].body, dt, 0.0);
   }
   state_.cable_int_time += dt;
   const Vec3 W = wind_velocity(model_.wind, state_.wind, state_.t);
@@ -556,9 +528,7 @@ std::optional<std::string> RecoverySim::step() {
   const int snapped = mb_resolve_taut(m, ws_, state_.x, state_.active);
   if (snapped > 0)
     for (std::size_t u = 0; u < 2; ++u) {
-      Vec3 f_imp;
-      cable_force_now(static_cast<int>(u), 0.0, 1.0, f_imp);
-      state_.cable_force_int[u] += f_imp;
+      state_.cable_force_int[u] += cable_force_on(m, ws_, model_.uavs[u].body, 0.0, 1.0);
     }
   if (!state_.caught) {
     fixed_wing_step(model_.fw_params, state_.fw, state_.fw_cmd, W, dt);

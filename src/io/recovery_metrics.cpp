@@ -81,10 +81,11 @@ Metrics recovery_metrics(const Series& s, const RecoverySim& sim) {
     r["abort_time_s"] = o.abort_time;
     if (o.fault_time >= 0) r["abort_latency_s"] = o.abort_time - o.fault_time;
     const std::vector<double>&x1 = s["uav1.p.x"], &y1 = s["uav1.p.y"], &x2 = s["uav2.p.x"],
-                         &y2 = s["uav2.p.y"], &z1 = s["uav1.p.z"], &z2 = s["uav2.p.z"];
+          &y2 = s["uav2.p.y"], &z1 = s["uav1.p.z"], &z2 = s["uav2.p.z"];
     const std::size_t e = n - 1;
-    const double d = std::sqrt((x1[e] - x2[e]) * (x1[e] - x2[e]) + (y1[e] - y2[e]) * (y1[e] - y2[e]) +
-                               (z1[e] - z2[e]) * (z1[e] - z2[e]));
+    const double d =
+        std::sqrt((x1[e] - x2[e]) * (x1[e] - x2[e]) + (y1[e] - y2[e]) * (y1[e] - y2[e]) +
+                  (z1[e] - z2[e]) * (z1[e] - z2[e]));
     r["abort_separation_gain_m"] = d - o.abort_separation;
     r["abort_separation_final_m"] = d;
   }

@@ -12,8 +12,8 @@ namespace slung::io {
 
 struct RunOptions {
   std::string out_dir;
-  bool progress = false;     // progress bar on stderr (only when it is a terminal)
-  bool write_files = true;   // false: simulate and compute metrics only (sweeps)
+  bool progress = false;    // progress bar on stderr (only when it is a terminal)
+  bool write_files = true;  // false: simulate and compute metrics only (sweeps)
 };
 
 struct RunResult {

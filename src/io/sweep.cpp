@@ -31,8 +31,8 @@ SweepResult run_sweep(const std::string& file, const std::vector<std::string>& o
                       const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   // Parse once up front so bad input fails before any thread starts.
-  const scenario::Scenario first = scenario::load_scenario(file, overrides,
-                                                           static_cast<long long>(opt.first_seed));
+  const scenario::Scenario first =
+      scenario::load_scenario(file, overrides, static_cast<long long>(opt.first_seed));
   SweepResult res;
   res.scenario = first.name;
   const int n = std::max(0, opt.seeds);
@@ -118,18 +118,18 @@ std::string sweep_json(const SweepResult& r) {
   j["wall_time_s"] = r.wall_time_s;
   json runs = json::array();
   for (const SweepRun& x : r.runs) {
-    json e = {{"seed", x.seed},
-              {"ok", x.ok},
-              {"caught", x.caught ? 1 : 0},
-              {"success", x.success ? 1 : 0},
-              {"miss_distance_m", x.crossing_centre_distance_m >= 0
-                                      ? json(x.crossing_centre_distance_m)
-                                      : json(nullptr)},
-              {"catch_edge_distance_m", x.caught ? json(x.catch_edge_distance_m) : json(nullptr)},
-              {"uav1_peak_tension_n", x.uav1_peak_tension_n},
-              {"uav2_peak_tension_n", x.uav2_peak_tension_n},
-              {"abort_reason", x.abort_reason},
-              {"wall_time_s", x.wall_time_s}};
+    json e = {
+        {"seed", x.seed},
+        {"ok", x.ok},
+        {"caught", x.caught ? 1 : 0},
+        {"success", x.success ? 1 : 0},
+        {"miss_distance_m",
+         x.crossing_centre_distance_m >= 0 ? json(x.crossing_centre_distance_m) : json(nullptr)},
+        {"catch_edge_distance_m", x.caught ? json(x.catch_edge_distance_m) : json(nullptr)},
+        {"uav1_peak_tension_n", x.uav1_peak_tension_n},
+        {"uav2_peak_tension_n", x.uav2_peak_tension_n},
+        {"abort_reason", x.abort_reason},
+        {"wall_time_s", x.wall_time_s}};
     if (!x.ok) e["error"] = x.error;
     runs.push_back(e);
   }

@@ -13,10 +13,10 @@ namespace slung::io {
 struct SweepOptions {
   int seeds = 10;
   std::uint64_t first_seed = 1;
-  int jobs = 0;             // 0: std::thread::hardware_concurrency()
-  std::string out_dir;      // DIR/sweep.json (empty: nothing written)
-  bool keep_runs = false;   // also write every run's folder DIR/seed_NNNN
-  bool progress = false;    // progress on stderr when it is a terminal
+  int jobs = 0;            // 0: std::thread::hardware_concurrency()
+  std::string out_dir;     // DIR/sweep.json (empty: nothing written)
+  bool keep_runs = false;  // also write every run's folder DIR/seed_NNNN
+  bool progress = false;   // progress on stderr when it is a terminal
 };
 
 struct SweepRun {
@@ -24,7 +24,7 @@ struct SweepRun {
   bool ok = false;
   std::string error;
   bool caught = false;
-  bool success = false;                // caught and not aborted
+  bool success = false;                      // caught and not aborted
   double crossing_centre_distance_m = -1.0;  // first crossing's distance from the net centre
   double uav1_peak_tension_n = 0.0, uav2_peak_tension_n = 0.0;
   double catch_edge_distance_m = 0.0;

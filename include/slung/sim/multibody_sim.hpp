@@ -31,6 +31,18 @@ struct MbUav {
   double force_frequency = 0.0;         // f (Hz)
 };
 
+// The loads of one multirotor at state x: rotor force (the ideal force, or the autopilot's
+// thrust along its body axis plus its attitude torque), drag in the wind W, rotor damping.
+// Added to out (shared by the multibody and net-recovery worlds).
+void add_multirotor_loads(const MultibodyModel& m, const MbVector& x, const MbUav& u,
+                          const Vec3& F_cmd, const AutopilotSetpoint& sp, const Vec3& W,
+                          MbLoads& out);
+
+// Cable force on `body` ({n}, N) from the last dynamics evaluation in ws:
+// scale_tension x tensions + scale_impulse x snap impulses (a load cell integrates both).
+Vec3 cable_force_on(const MultibodyModel& m, const MbWorkspace& ws, int body, double scale_tension,
+                    double scale_impulse);
+
 enum class MbControllerKind {
   kNone,              // each multirotor applies its scripted force (constant + sine)
   kCancelConstraint,  // Section 4.4.3: F = -(measured cable force) - m g, holds translation
@@ -126,8 +138,6 @@ class MultibodySim {
   void sense_and_control();
   // Empties each vehicle's inbox into what it has heard (messages due by now).
   void receive();
-  // Cable force on multirotor u: scale_tension x tensions + scale_impulse x snap impulses.
-  void cable_force_now(int u, double scale_tension, double scale_impulse, Vec3& f) const;
   MultibodySimModel model_;
   std::vector<std::vector<int>> neighbours_;  // communication graph of the Chapter 6 controller
   SchedulerDividers div_;

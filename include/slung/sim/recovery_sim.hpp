@@ -252,7 +252,6 @@ class RecoverySim {
   void inject_faults();
   void detect_crossing();
   void add_event(const char* kind, const char* what, double value = 0.0);
-  void cable_force_now(int u, double scale_tension, double scale_impulse, Vec3& f) const;
   RecoverySimModel model_;
   SchedulerDividers div_;
   long coord_every_ = 1;
