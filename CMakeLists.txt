@@ -31,7 +31,13 @@ if(SLUNG_SANITIZE)
 endif()
 
 # Numeric core: no I/O, no YAML, no printing.
-file(GLOB SLUNG_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+# One folder per layer, mirroring include/slung/ (docs/architecture.md).
+set(SLUNG_CORE_LAYERS math dynamics platform guidance control agent world sim)
+set(SLUNG_CORE_SOURCES)
+foreach(layer IN LISTS SLUNG_CORE_LAYERS)
+  file(GLOB layer_sources CONFIGURE_DEPENDS src/${layer}/*.cpp)
+  list(APPEND SLUNG_CORE_SOURCES ${layer_sources})
+endforeach()
 add_library(slung_core STATIC ${SLUNG_CORE_SOURCES})
 target_include_directories(slung_core PUBLIC include)
 target_link_libraries(slung_core PUBLIC Eigen3::Eigen PRIVATE slung_warnings)
@@ -41,14 +47,14 @@ target_compile_definitions(slung_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 # Scenario files (YAML) -> plain configuration structs, with file:line errors.
 file(GLOB SLUNG_SCENARIO_SOURCES CONFIGURE_DEPENDS src/scenario/*.cpp)
 add_library(slung_scenario STATIC ${SLUNG_SCENARIO_SOURCES})
-target_include_directories(slung_scenario PUBLIC src)
+target_include_directories(slung_scenario PUBLIC include)
 target_link_libraries(slung_scenario PUBLIC slung_core yaml-cpp fmt::fmt PRIVATE slung_warnings)
 
 # Run output (log.csv, summary.json, scenario.yaml) and the run driver.
 file(GLOB SLUNG_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 find_package(Threads REQUIRED)
 add_library(slung_io STATIC ${SLUNG_IO_SOURCES})
-target_include_directories(slung_io PUBLIC src)
+target_include_directories(slung_io PUBLIC include)
 target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
                       PRIVATE slung_warnings)
 target_compile_definitions(slung_io PUBLIC SLUNG_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
@@ -58,7 +64,7 @@ target_compile_definitions(slung_io PUBLIC SLUNG_SCENARIO_DIR="${CMAKE_CURRENT_S
 set(SLUNG_REPORT_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/web/dist/report-template.html" CACHE
     FILEPATH "Report viewer template (built by scripts/web.sh)")
 add_library(slung_report STATIC src/report/report.cpp)
-target_include_directories(slung_report PUBLIC src)
+target_include_directories(slung_report PUBLIC include)
 target_link_libraries(slung_report PUBLIC nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE slung_warnings)
 target_compile_definitions(slung_report PRIVATE SLUNG_REPORT_TEMPLATE="${SLUNG_REPORT_TEMPLATE}")

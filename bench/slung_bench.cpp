@@ -13,10 +13,10 @@
 
 #include <memory>
 
-#include "scenario/scenario.hpp"
-#include "slung/sim/multibody_sim.hpp"
-#include "slung/sim/recovery_sim.hpp"
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/scenario/scenario.hpp"
+#include "slung/world/multibody_sim.hpp"
+#include "slung/world/recovery_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 namespace {
 

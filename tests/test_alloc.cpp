@@ -10,9 +10,9 @@
 #include "slung/platform/links.hpp"
 #include "slung/platform/navigation.hpp"
 #include "slung/platform/sensors.hpp"
-#include "slung/sim/multibody_sim.hpp"
-#include "slung/sim/recovery_sim.hpp"
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/world/multibody_sim.hpp"
+#include "slung/world/recovery_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 namespace {
 std::atomic<long> g_allocs{0};

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "slung/dynamics/kane_single_lift.hpp"
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 using namespace slung;
 using Eigen::Vector3d;

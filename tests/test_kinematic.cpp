@@ -9,7 +9,7 @@
 #include <numbers>
 #include <random>
 
-#include "io/run.hpp"
+#include "slung/io/run.hpp"
 #include "slung/control/kinematic.hpp"
 
 using namespace slung;

@@ -8,8 +8,8 @@
 #include <random>
 
 #include "slung/dynamics/multibody.hpp"
-#include "slung/sim/multibody_sim.hpp"
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/world/multibody_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 using namespace slung;
 using Eigen::Vector3d;

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "slung/dynamics/fixed_wing.hpp"
-#include "slung/guidance/net_catch.hpp"
+#include "slung/dynamics/net_catch.hpp"
 #include "slung/guidance/net_recovery.hpp"
 #include "slung/sim/integrators.hpp"
 

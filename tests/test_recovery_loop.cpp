@@ -10,7 +10,7 @@
 
 #include "slung/control/supervisor.hpp"
 #include "slung/dynamics/fixed_wing.hpp"
-#include "slung/guidance/net_catch.hpp"
+#include "slung/dynamics/net_catch.hpp"
 
 using namespace slung;
 

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
-#include "io/run.hpp"
-#include "io/sweep.hpp"
-#include "scenario/scenario.hpp"
+#include "slung/io/run.hpp"
+#include "slung/io/sweep.hpp"
+#include "slung/scenario/scenario.hpp"
 
 using namespace slung;
 

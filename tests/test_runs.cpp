@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "io/run.hpp"
+#include "slung/io/run.hpp"
 
 using namespace slung;
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "scenario/scenario.hpp"
+#include "slung/scenario/scenario.hpp"
 
 using namespace slung::scenario;
 namespace fs = std::filesystem;

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <iostream>
 
-#include "io/run.hpp"
-#include "io/sweep.hpp"
-#include "report/report.hpp"
-#include "scenario/scenario.hpp"
+#include "slung/io/run.hpp"
+#include "slung/io/sweep.hpp"
+#include "slung/report/report.hpp"
+#include "slung/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
 using slung::scenario::ScenarioError;

@@ -1,4 +1,4 @@
-#include "io/metrics.hpp"
+#include "slung/io/metrics.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>

@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/metrics.hpp"
+#include "slung/io/metrics.hpp"
 
 namespace slung::io {
 

@@ -1,4 +1,4 @@
-#include "io/run.hpp"
+#include "slung/io/run.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "io/sweep.hpp"
+#include "slung/io/sweep.hpp"
 
 #include <unistd.h>
 
@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "io/run.hpp"
-#include "scenario/scenario.hpp"
+#include "slung/io/run.hpp"
+#include "slung/scenario/scenario.hpp"
 
 namespace slung::io {
 

@@ -1,4 +1,4 @@
-#include "report/report.hpp"
+#include "slung/report/report.hpp"
 
 #include <fmt/format.h>
 

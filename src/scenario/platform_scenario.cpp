@@ -1,4 +1,4 @@
-#include "scenario/platform_scenario.hpp"
+#include "slung/scenario/platform_scenario.hpp"
 
 #include <fmt/format.h>
 

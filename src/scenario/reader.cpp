@@ -1,4 +1,4 @@
-#include "scenario/reader.hpp"
+#include "slung/scenario/reader.hpp"
 
 #include <fmt/format.h>
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "scenario/common.hpp"
+#include "slung/scenario/common.hpp"
 
 namespace slung::scenario {
 

@@ -1,4 +1,4 @@
-#include "scenario/scenario.hpp"
+#include "slung/scenario/scenario.hpp"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <map>
 #include <numbers>
 
-#include "scenario/common.hpp"
-#include "scenario/platform_scenario.hpp"
+#include "slung/scenario/common.hpp"
+#include "slung/scenario/platform_scenario.hpp"
 
 namespace slung::scenario {
 

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "slung/control/graph.hpp"
+#include "slung/math/graph.hpp"
 
 namespace slung {
 

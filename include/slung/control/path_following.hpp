@@ -11,7 +11,7 @@
 
 #include <vector>
 
-#include "slung/control/graph.hpp"
+#include "slung/math/graph.hpp"
 #include "slung/guidance/formation_path.hpp"
 
 namespace slung {

@@ -15,7 +15,7 @@
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
 #include "slung/platform/links.hpp"
-#include "slung/sim/agent.hpp"
+#include "slung/agent/vehicle_agent.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/scheduler.hpp"
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "scenario/reader.hpp"
-#include "slung/sim/multibody_sim.hpp"
-#include "slung/sim/recovery_sim.hpp"
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/scenario/reader.hpp"
+#include "slung/world/multibody_sim.hpp"
+#include "slung/world/recovery_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 namespace slung::scenario {
 

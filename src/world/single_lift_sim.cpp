@@ -1,4 +1,4 @@
-#include "slung/sim/single_lift_sim.hpp"
+#include "slung/world/single_lift_sim.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "slung/control/graph.hpp"
+#include "slung/math/graph.hpp"
 
 #include <algorithm>
 

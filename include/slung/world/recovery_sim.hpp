@@ -32,12 +32,12 @@
 #include "slung/dynamics/fixed_wing.hpp"
 #include "slung/dynamics/multibody.hpp"
 #include "slung/dynamics/wind.hpp"
-#include "slung/guidance/net_catch.hpp"
+#include "slung/dynamics/net_catch.hpp"
 #include "slung/platform/links.hpp"
 #include "slung/platform/sensors.hpp"
-#include "slung/sim/agent.hpp"
+#include "slung/agent/vehicle_agent.hpp"
 #include "slung/sim/integrators.hpp"
-#include "slung/sim/multibody_sim.hpp"
+#include "slung/world/multibody_sim.hpp"
 #include "slung/sim/scheduler.hpp"
 
 namespace slung {

@@ -1,4 +1,4 @@
-#include "slung/sim/recovery_sim.hpp"
+#include "slung/world/recovery_sim.hpp"
 
 #include <algorithm>
 #include <cmath>

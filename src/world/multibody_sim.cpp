@@ -1,4 +1,4 @@
-#include "slung/sim/multibody_sim.hpp"
+#include "slung/world/multibody_sim.hpp"
 
 #include <cmath>
 

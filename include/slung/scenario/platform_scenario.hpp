@@ -2,9 +2,9 @@
 // per-vehicle sensors and navigation, and the radio network between the vehicles.
 #pragma once
 
-#include "scenario/reader.hpp"
+#include "slung/scenario/reader.hpp"
 #include "slung/platform/links.hpp"
-#include "slung/sim/agent.hpp"
+#include "slung/agent/vehicle_agent.hpp"
 
 namespace slung::scenario {
 

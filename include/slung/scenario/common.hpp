@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "scenario/reader.hpp"
-#include "scenario/scenario.hpp"
+#include "slung/scenario/reader.hpp"
+#include "slung/scenario/scenario.hpp"
 
 namespace slung::scenario {
 

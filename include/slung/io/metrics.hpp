@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "slung/sim/multibody_sim.hpp"
-#include "slung/sim/recovery_sim.hpp"
+#include "slung/world/multibody_sim.hpp"
+#include "slung/world/recovery_sim.hpp"
 
 namespace slung::io {
 

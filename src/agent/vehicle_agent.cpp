@@ -1,4 +1,4 @@
-#include "slung/sim/agent.hpp"
+#include "slung/agent/vehicle_agent.hpp"
 
 namespace slung {
 

@@ -13,7 +13,7 @@
 #include "slung/dynamics/kane_single_lift.hpp"
 #include "slung/dynamics/multirotor.hpp"
 #include "slung/dynamics/wind.hpp"
-#include "slung/sim/agent.hpp"
+#include "slung/agent/vehicle_agent.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/scheduler.hpp"
 

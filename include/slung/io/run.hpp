@@ -5,8 +5,8 @@
 #include <iosfwd>
 #include <string>
 
-#include "io/metrics.hpp"
-#include "scenario/scenario.hpp"
+#include "slung/io/metrics.hpp"
+#include "slung/scenario/scenario.hpp"
 
 namespace slung::io {
 

@@ -1,4 +1,4 @@
-#include "slung/guidance/net_catch.hpp"
+#include "slung/dynamics/net_catch.hpp"
 
 namespace slung {
 
