@@ -6,6 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "slung/control/controllers.hpp"
+#include "slung/guidance/formation_path.hpp"
+
 namespace slung::io {
 
 const std::vector<double>& Series::operator[](const std::string& name) const {
@@ -194,12 +197,13 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
 namespace {
 
 // Chapter 7: link errors, estimates against the truth, saturation.
-void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+void passivity_metrics(const Series& s, const MultibodySimModel& m, const PassivityParams& pp,
+                       Metrics& out) {
   const auto& t = s["t"];
   const std::size_t n = t.size();
   const double t_end = t.back();
-  const bool d1 = m.passivity.design == 1;
-  const std::size_t nl = m.passivity.graph.edges.size();
+  const bool d1 = pp.design == 1;
+  const std::size_t nl = pp.graph.edges.size();
   double worst_last = 0, worst_all = 0;
   for (std::size_t e = 0; e < nl; ++e) {
     const std::string l = "link" + std::to_string(e + 1);
@@ -253,7 +257,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
     Eigen::Vector3d e_mean = Eigen::Vector3d::Zero(), t_mean = Eigen::Vector3d::Zero();
     double cnt = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (m.passivity.saturate && th.norm(i) >= m.passivity.theta_max * (1 - 1e-9))
+      if (pp.saturate && th.norm(i) >= pp.theta_max * (1 - 1e-9))
         saturated[i] = 1;
       if (t[i] < t_end - 10.0) continue;
       e_mean += Eigen::Vector3d((*th.x)[i], (*th.y)[i], (*th.z)[i]);
@@ -263,7 +267,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
     }
     e_mean /= cnt;
     t_mean /= cnt;
-    mass_est += e_mean.z() / m.passivity.g;
+    mass_est += e_mean.z() / pp.g;
     // Design 1's delta also carries the formation force; Design 2's theta_hat is the disturbance.
     if (!d1) {
       const double pct = 100.0 * (e_mean - t_mean).norm() / std::max(t_mean.norm(), 1e-9);
@@ -288,7 +292,8 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
 }
 
 // Chapter 5: formation angle errors, settling, load drift and transport accuracy.
-void kinematic_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+void kinematic_metrics(const Series& s, const MultibodySimModel& m, const KinematicParams& kp,
+                       Metrics& out) {
   const auto& t = s["t"];
   const std::size_t n = t.size();
   constexpr double kDeg = 180.0 / 3.141592653589793;
@@ -311,11 +316,11 @@ void kinematic_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
   out["formation_error_final_deg"] = final_err;
   out["formation_settling_time_s"] = settle;
   out["load_drift_m"] = drift;
-  if (m.kinematic.transport) {
+  if (kp.transport) {
     const std::size_t l = n - 1;
-    out["load_final_error_m"] = std::hypot((*lp.x)[l] - m.kinematic.load_target.x(),
-                                           (*lp.y)[l] - m.kinematic.load_target.y(),
-                                           (*lp.z)[l] - m.kinematic.load_target.z());
+    out["load_final_error_m"] = std::hypot((*lp.x)[l] - kp.load_target.x(),
+                                           (*lp.y)[l] - kp.load_target.y(),
+                                           (*lp.z)[l] - kp.load_target.z());
     out["formation_error_max_transport_deg"] = during;
   }
 }
@@ -323,10 +328,11 @@ void kinematic_metrics(const Series& s, const MultibodySimModel& m, Metrics& out
 // Chapter 6 (Figures 6.5-6.8): coordination error, path-following error, load speed and the
 // spread of the wire tensions. "Constant-speed phase": every vehicle's gamma between the end of
 // the acceleration and the start of the deceleration.
-void path_following_metrics(const Series& s, const MultibodySimModel& m, Metrics& out) {
+void path_following_metrics(const Series& s, const MultibodySimModel& m,
+                            const PathFollowingParams& pf, Metrics& out) {
   const auto& t = s["t"];
   const std::size_t n = t.size(), nu = m.uavs.size();
-  const SpeedProfileParams& sp = m.path_following.path.speed;
+  const SpeedProfileParams& sp = pf.path.speed;
   const Col3 lv(s, "load.v");
   double coord = 0, coord5 = 0, pe = 0, pe_all = 0, pe_sq = 0, spread = 0;
   double v_min = 1e300, v_max = 0, t_const = 0;
@@ -423,9 +429,12 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
     worst_align = std::max(worst_align, deg);
   }
   out["wire_alignment_error_max_deg"] = worst_align;
-  if (m.controller == MbControllerKind::kPassivity) passivity_metrics(s, m, out);
-  if (m.controller == MbControllerKind::kKinematic) kinematic_metrics(s, m, out);
-  if (m.controller == MbControllerKind::kPathFollowing) path_following_metrics(s, m, out);
+  // The metrics of the thesis' controller families, from their parameters.
+  const ControllerSpec* c = m.controller.get();
+  if (const auto* p = dynamic_cast<const PassivitySpec*>(c)) passivity_metrics(s, m, p->params, out);
+  if (const auto* k = dynamic_cast<const KinematicSpec*>(c)) kinematic_metrics(s, m, k->params, out);
+  if (const auto* f = dynamic_cast<const PathFollowingSpec*>(c))
+    path_following_metrics(s, m, f->params, out);
   nav_metrics(s, m.uavs.size(), out);
   return out;
 }

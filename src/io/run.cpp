@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "slung/control/controllers.hpp"
+
 namespace slung::io {
 
 namespace fs = std::filesystem;
@@ -232,7 +234,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     t_end = sim.state().t;
     integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
     recovery_summary(sim, j);
-    j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
+    j["pseudo_inverse_solves"] = sim.plant().workspace().fallback_solves;
     commit_log();
     res.ok = res.error.empty();
     const RecoveryOutcome& o = sim.state().out;
@@ -260,7 +262,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
           {"length_m", c.length},
           {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
     }
-    j["pseudo_inverse_solves"] = sim.workspace().fallback_solves;
+    j["pseudo_inverse_solves"] = sim.plant().workspace().fallback_solves;
     // Radio statistics per directed link (uavA->uavB).
     const Network& net = sim.state().net;
     j["links"] = json::object();
@@ -283,7 +285,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   } else {
     const SingleLiftModel& m = s.single_lift;
     SingleLiftSim sim(m, s.seed);
-    run_loop(sim, SingleLiftSim::columns(), log, series, events, opt, res);
+    run_loop(sim, sim.columns(), log, series, events, opt, res);
     t_end = sim.state().t;
     integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
     j["bodies"] = {{"uav1", {{"mass_kg", m.plant.m_c}, {"kind", "multirotor"}}},
@@ -294,7 +296,9 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     commit_log();
     res.ok = res.error.empty();
     if (res.ok) {
-      const ReferenceModelParams& r = m.ch3.reference;
+      // The reference model's limits (the backstepping controller's, else the defaults).
+      const auto* bs = dynamic_cast<const BacksteppingSpec*>(m.controller.get());
+      const ReferenceModelParams r = bs ? bs->params.reference : ReferenceModelParams{};
       res.metrics = single_lift_metrics(series, {r.v_max, r.a_max, r.j_max});
     }
   }

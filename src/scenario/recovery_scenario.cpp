@@ -1,6 +1,7 @@
 // model: recovery (Chapter 8 net recovery): YAML -> RecoverySimModel. Keys: docs/scenarios.md.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -40,6 +41,7 @@ void read_gnss(Section s, GnssParams& g, double dt) {
 
 void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   RecoverySimModel& w = sc.recovery;
+  NetRecoveryParams team;  // the multirotors' on-board settings (controller net_recovery)
   read_rates(root, {w.rates, w.integrator, w.rk45}, sc.seed, seed_override);
   const double dt = w.rates.dt;
   const double g = w.mb.g;
@@ -162,18 +164,18 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
 
   // Coordinator: along-track profile, hold, supervisor, impact gate, gain profiles.
   Section co = root.child("coordinator");
-  w.coordinator_period = co.number("period", 0.1, positive());
-  check_period(co, "period", w.coordinator_period, dt);
-  w.along.v_rel = co.number("v_rel", w.along.v_rel, positive());
-  w.along.a_max = co.number("a_max", w.along.a_max, positive());
-  w.along.v_max = co.number("v_max", w.along.v_max, positive());
-  w.along_hold_gain = co.number("hold_gain", w.along_hold_gain, positive());
-  w.along_gain = co.number("along_gain", w.along_gain, non_negative());
-  w.along_hold_speed = co.number("hold_speed", w.along_hold_speed, positive());
-  w.along_brake = co.number("brake", w.along_brake, positive());
+  team.coordinator_period = co.number("period", 0.1, positive());
+  check_period(co, "period", team.coordinator_period, dt);
+  team.along.v_rel = co.number("v_rel", team.along.v_rel, positive());
+  team.along.a_max = co.number("a_max", team.along.a_max, positive());
+  team.along.v_max = co.number("v_max", team.along.v_max, positive());
+  team.along_hold_gain = co.number("hold_gain", team.along_hold_gain, positive());
+  team.along_gain = co.number("along_gain", team.along_gain, non_negative());
+  team.along_hold_speed = co.number("hold_speed", team.along_hold_speed, positive());
+  team.along_brake = co.number("brake", team.along_brake, positive());
   w.crossing_gate = co.number("crossing_gate", w.crossing_gate, positive());
   Section su = co.child("supervisor");
-  SupervisorParams& sp = w.supervisor;
+  SupervisorParams& sp = team.supervisor;
   sp.t_approach = su.number("t_approach", sp.t_approach, positive());
   sp.approach_min = su.number("approach_min", sp.approach_min, non_negative());
   sp.t_start = su.number("t_start", sp.t_start, positive());
@@ -187,15 +189,15 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   w.gate.v_y_max = ga.number("v_y_max", w.gate.v_y_max, positive());
   ga.finish();
   Section pr = co.child("profiles");
-  read_profile(pr.child("cruise"), w.profiles[0]);
-  read_profile(pr.child("normal"), w.profiles[1]);
-  read_profile(pr.child("high_gain"), w.profiles[2]);
+  read_profile(pr.child("cruise"), team.profiles[0]);
+  read_profile(pr.child("normal"), team.profiles[1]);
+  read_profile(pr.child("high_gain"), team.profiles[2]);
   pr.finish();
   co.finish();
 
   // Formation: Chapter 7 Design 2 on the two-vehicle graph, desired = the initial separation.
   Section fo = root.child("formation");
-  PassivityParams& p = w.passivity;
+  PassivityParams& p = team.passivity;
   p.design = 2;
   p.g = g;
   p.graph = complete_graph(2);
@@ -208,7 +210,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   p.saturate = sat.boolean("enabled", true);
   p.theta_max = sat.number("theta_max", 20.0, positive());
   sat.finish();
-  w.abort_k_v = fo.number("abort_k_v", w.abort_k_v, positive());
+  team.abort_k_v = fo.number("abort_k_v", team.abort_k_v, positive());
   fo.finish();
 
   Section ca = root.child("catch");
@@ -254,20 +256,20 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   ba.finish();
 
   Section fa = root.child("failsafe");
-  FailsafeParams& f = w.failsafe;
+  FailsafeParams& f = team.failsafe;
   f.battery_min_fraction =
       fa.number("battery_min_fraction", f.battery_min_fraction, in_range(0.0, 1.0));
   f.weight_limit = fa.number("weight_limit_kg", f.weight_limit, positive());
   f.weight_time = fa.number("weight_time", f.weight_time, positive());
   f.weight_check = fa.boolean("weight_check", true);
-  w.weight_after_catch = fa.boolean("weight_after_catch", w.weight_after_catch);
+  team.weight_after_catch = fa.boolean("weight_after_catch", team.weight_after_catch);
   f.link_timeout = fa.number("link_timeout", f.link_timeout, positive());
   f.rtk_timeout = fa.number("rtk_timeout", f.rtk_timeout, positive());
   fa.finish();
   Section ab = root.child("abort");
-  w.abort.distance = ab.number("distance", w.abort.distance, positive());
-  w.abort.speed = ab.number("speed", w.abort.speed, positive());
-  w.abort.k_p = ab.number("k_p", w.abort.k_p, positive());
+  team.abort.distance = ab.number("distance", team.abort.distance, positive());
+  team.abort.speed = ab.number("speed", team.abort.speed, positive());
+  team.abort.k_p = ab.number("k_p", team.abort.k_p, positive());
   ab.finish();
 
   // Faults: each with its time; link and rtk become outages / fix intervals.
@@ -302,11 +304,38 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   Section ctl = root.child("controller");
   w.rates.control_period = ctl.number("period", 0.02, positive());
   check_period(ctl, "period", w.rates.control_period, dt);
-  ctl.finish();
-  if (!is_multiple(w.coordinator_period, w.rates.control_period))
+  if (!is_multiple(team.coordinator_period, w.rates.control_period))
     co.fail("period", fmt::format("must be a whole multiple of controller.period = {} s (got {})",
-                                  w.rates.control_period, w.coordinator_period));
+                                  w.rates.control_period, team.coordinator_period));
+  // The team's controller: the coordinator's timing, the planned start of the net.
+  const long coord_every = std::max(1L, steps_of(team.coordinator_period, dt));
+  team.coordinator_every = coord_every / steps_of(w.rates.control_period, dt);
+  team.coordinator_dt = static_cast<double>(coord_every) * dt;
+  team.runway = w.runway;
+  team.gate = w.gate;
+  const Eigen::Vector3d c0 = 0.5 * (w.initial[0].p + w.initial[1].p);
+  team.net_offset = w.initial[2].p - c0;
+  team.net_p0 = w.initial[2].p;
+  team.net_share = 0.5 * w.mb.bodies[static_cast<std::size_t>(w.net)].mass;
+  ControllerWorld cw;
+  cw.family = "recovery";
+  cw.vehicles = 2;
+  cw.control_period = w.rates.control_period;
+  cw.recovery = &w;
+  cw.recovery_team = &team;
+  w.controller = read_controller(ctl, cw, "net_recovery");
   read_log(root, w.rates);
+}
+
+ControllerType net_recovery_controller_type() {
+  return {"net_recovery",
+          {"recovery"},
+          "Ch. 8 net recovery: coordinator, supervisor, failsafes, Design 2 formation",
+          [](Section&, const ControllerWorld& w) -> std::shared_ptr<const ControllerSpec> {
+            auto spec = std::make_shared<NetRecoverySpec>();
+            spec->params = *w.recovery_team;
+            return spec;
+          }};
 }
 
 }  // namespace slung::scenario

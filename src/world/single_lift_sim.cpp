@@ -1,5 +1,7 @@
 #include "slung/world/single_lift_sim.hpp"
 
+#include "slung/world/autopilot_input.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,8 +25,8 @@ Vec3 applied_force(const SingleLiftModel& m, const SingleLiftState& s, const Qua
 
 }  // namespace
 
-SingleLiftSim::SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed)
-    : model_(model), rates_(make_dividers(model.rates)) {
+SingleLiftPlant::SingleLiftPlant(const SingleLiftModel& model, std::uint64_t seed)
+    : model_(model), seed_(seed), rates_(make_dividers(model.rates)) {
   const SingleLiftInitial& in = model_.initial;
   state_.x.segment<3>(0) = in.p;
   state_.x.segment<3>(3) = in.v;
@@ -33,13 +35,25 @@ SingleLiftSim::SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed)
   state_.setpoint.q_d = quat_from_euler(0.0, 0.0, in.yaw);
   wind_init(model_.wind, state_.wind, seed);
   state_.rk45_h = model_.rates.dt;
-  state_.agent.init(model_.sensors, model_.rates.dt, seed * 1000003ULL + 7919ULL, in.p, in.v);
-  if (model_.controller == ControllerKind::kCh3)
-    ch3_init(model_.ch3, state_.ctrl, in.p,
-             static_cast<double>(rates_.control_every) * model_.rates.dt);
+  battery_init(model_.sensors.battery, state_.battery, model_.sensors.battery_soc0);
 }
 
-void SingleLiftSim::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) const {
+AgentSetup SingleLiftPlant::agent_setup(int) const {
+  AgentSetup a;
+  a.sensors = model_.sensors;
+  a.seed = seed_ * 1000003ULL + 7919ULL;
+  a.ctx.index = 0;
+  a.ctx.node = 0;
+  a.ctx.vehicles = 1;
+  a.ctx.mass = model_.uav.mass;
+  a.ctx.g = model_.plant.g;
+  a.ctx.period = static_cast<double>(rates_.control_every) * model_.rates.dt;
+  a.ctx.team_p0 = {model_.initial.p};
+  a.ctx.team_v0 = {model_.initial.v};
+  return a;
+}
+
+void SingleLiftPlant::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) const {
   const Vec3 v = x.segment<3>(3);
   const double ph = x(6), th = x(7), dph = x(8), dth = x(9);
   const Quat q = quat_of(x);
@@ -71,82 +85,40 @@ void SingleLiftSim::derivative(double t, const SingleLiftX& x, SingleLiftX& dx) 
   }
 }
 
-void SingleLiftSim::sense_and_control() {
-  const long k = state_.tick;
-  const double dt = model_.rates.dt;
-  const bool sensor_tick = k % rates_.sensor_every == 0;
-  if (sensor_tick || !model_.sensors.perfect) {
-    // The agent's sensors: perfect ones on the sensor grid, modelled ones every tick (their own
-    // rates and delays). Position and velocity come from its navigation estimate.
-    const SingleLiftOutputs o = outputs();
-    PlatformTruth x;
-    x.p = o.p;
-    x.v = o.v;
-    x.a = o.a;
-    x.R = quat_of(state_.x).toRotationMatrix();
-    x.omega_b = state_.x.segment<3>(14);
-    x.wire_n = (o.p_L - o.p).normalized();
-    x.tension = o.tension;
-    state_.agent.sense(state_.t, x);
-  }
-  if (sensor_tick) {
-    // Load angles and rates from the (ideal) encoders, tension from the load cell.
-    const VehicleMeasurement& me = state_.agent.measurement();
-    SingleLiftMeasurement& m = state_.meas;
-    m.t = state_.t;
-    m.p = me.p;
-    m.v = me.v;
-    m.tension = me.tension;
-    if (model_.sensors.perfect) {
-      m.phi_L = state_.x(6);
-      m.theta_L = state_.x(7);
-      m.dphi_L = state_.x(8);
-      m.dtheta_L = state_.x(9);
-    } else {
-      // (3.29) p_L - p = L [sin th, -sin ph cos th, cos ph cos th]: the angles of the measured
-      // wire direction; their rates by a first-order filtered difference of new encoder samples.
-      const Vec3& q = me.wire_n;
-      const Eigen::Vector2d a(std::atan2(-q.y(), q.z()), std::asin(std::clamp(q.x(), -1.0, 1.0)));
-      if (state_.enc_t < 0.0) {
-        state_.enc = a;
-        state_.enc_t = me.wire_t;
-      } else if (me.wire_t > state_.enc_t) {
-        const double h = me.wire_t - state_.enc_t;
-        const double tau = model_.sensors.wire_rate_tau;
-        state_.enc_rate += h / (tau + h) * ((a - state_.enc) / h - state_.enc_rate);
-        state_.enc = a;
-        state_.enc_t = me.wire_t;
-      }
-      m.phi_L = state_.enc.x();
-      m.theta_L = state_.enc.y();
-      m.dphi_L = state_.enc_rate.x();
-      m.dtheta_L = state_.enc_rate.y();
-    }
-  }
-  if (k % rates_.control_every == 0) {
-    const double dtc = static_cast<double>(rates_.control_every) * dt;
-    if (model_.controller == ControllerKind::kCh3)
-      state_.F_cmd = ch3_update(model_.ch3, state_.ctrl, state_.meas, state_.t, dtc);
-    else
-      state_.F_cmd = model_.open_loop_force;
-    const double yaw =
-        model_.controller == ControllerKind::kCh3 ? model_.ch3.yaw : model_.initial.yaw;
-    state_.setpoint = autopilot_setpoint(model_.autopilot, model_.uav, state_.F_cmd, yaw);
-    state_.agent.draw(state_.F_cmd.norm(), dtc);
-    if (model_.autopilot.mode == AutopilotMode::kIdealForce) {
-      // The ideal autopilot realizes F exactly; the attitude shown is the one that would.
-      set_quat(state_.x, state_.setpoint.q_d);
-      state_.x.segment<3>(14).setZero();
-    }
+void SingleLiftPlant::truth(int, PlatformTruth& x) {
+  const SingleLiftOutputs o = outputs();
+  x.p = o.p;
+  x.v = o.v;
+  x.a = o.a;
+  x.R = quat_of(state_.x).toRotationMatrix();
+  x.omega_b = state_.x.segment<3>(14);
+  x.wire_n = (o.p_L - o.p).normalized();
+  x.tension = o.tension;
+  x.cable_force = o.tension * x.wire_n;
+  x.load_offset = o.p - o.p_L;
+  x.load_angles << state_.x(6), state_.x(7);
+  x.load_rates << state_.x(8), state_.x(9);
+  x.battery_soc = state_.battery.soc;
+  x.battery_v = state_.battery.voltage;
+  state_.tension_sensed = o.tension;
+}
+
+void SingleLiftPlant::apply(int, const Setpoint& sp, double dt_control) {
+  autopilot_input(model_.autopilot, model_.uav, sp, quat_of(state_.x), state_.F_cmd,
+                  state_.setpoint);
+  battery_step(model_.sensors.battery, state_.battery, state_.F_cmd.norm(), dt_control);
+  if (model_.autopilot.mode == AutopilotMode::kIdealForce) {
+    // The ideal autopilot realizes F exactly; the attitude shown is the one that would.
+    set_quat(state_.x, state_.setpoint.q_d);
+    state_.x.segment<3>(14).setZero();
   }
 }
 
-std::optional<std::string> SingleLiftSim::step() {
-  sense_and_control();
+std::optional<std::string> SingleLiftPlant::advance() {
   // The taut-wire Kane model is only valid while the wire pulls.
   const double tension_tol = -1e-3 * model_.plant.m_L * model_.plant.g;
-  if (state_.tick % rates_.sensor_every == 0 && state_.meas.tension < tension_tol)
-    return "the wire would push (tension " + std::to_string(state_.meas.tension) +
+  if (state_.tick % rates_.sensor_every == 0 && state_.tension_sensed < tension_tol)
+    return "the wire would push (tension " + std::to_string(state_.tension_sensed) +
            " N) at t = " + std::to_string(state_.t) +
            " s: the taut-wire single-lift model does not hold";
   const double dt = model_.rates.dt;
@@ -168,7 +140,16 @@ std::optional<std::string> SingleLiftSim::step() {
   return std::nullopt;
 }
 
-SingleLiftOutputs SingleLiftSim::outputs() const {
+void SingleLiftPlant::team_truth(TeamTruth& tt) {
+  const SingleLiftOutputs o = outputs();
+  truth_p_ = o.p;
+  tt.p = &truth_p_;
+  tt.vehicles = 1;
+  tt.has_load = true;
+  tt.load_p = o.p_L;
+}
+
+SingleLiftOutputs SingleLiftPlant::outputs() const {
   SingleLiftOutputs o;
   const SingleLiftX& x = state_.x;
   SingleLiftX dx;
@@ -202,8 +183,8 @@ SingleLiftOutputs SingleLiftSim::outputs() const {
   return o;
 }
 
-std::vector<std::string> SingleLiftSim::columns() {
-  std::vector<std::string> c{"t"};
+void SingleLiftPlant::columns(std::vector<std::string>& c) const {
+  c.push_back("t");
   const auto vec = [&c](const std::string& n) {
     for (const char* k : {"x", "y", "z"}) c.push_back(n + "." + k);
   };
@@ -215,21 +196,12 @@ std::vector<std::string> SingleLiftSim::columns() {
   for (const char* n : {"load.phi_L", "load.theta_L", "load.dphi_L", "load.dtheta_L",
                         "cable1.tension", "cable1.length"})
     c.push_back(n);
-  for (const char* n : {"cable1.a", "cable1.b", "wind.v", "ref.p", "ref.v", "ref.a", "ref.raw.p",
-                        "ref.raw.v", "ref.raw.a", "ref.raw.j", "ref.shaped.p", "ref.fb.p",
-                        "ref.target", "uav1.ctrl.w_hat", "uav1.ctrl.z1"})
-    vec(n);
-  for (const char* n : {"uav1.ctrl.alpha45.phi", "uav1.ctrl.alpha45.theta", "uav1.ctrl.gain"})
-    c.push_back(n);
-  vec("uav1.nav.p");
-  vec("uav1.nav.v");
-  c.push_back("uav1.nav.fix");
-  return c;
+  for (const char* n : {"cable1.a", "cable1.b", "wind.v"}) vec(n);
+  c.push_back("uav1.battery.soc");
 }
 
-void SingleLiftSim::log_row(double* row) const {
+int SingleLiftPlant::log_row(double* row) const {
   const SingleLiftOutputs o = outputs();
-  const Ch3ControllerState& c = state_.ctrl;
   int i = 0;
   const auto put = [&](const Vec3& v) {
     row[i++] = v.x();
@@ -252,25 +224,8 @@ void SingleLiftSim::log_row(double* row) const {
   put(o.p);
   put(o.p_L);
   put(o.wind);
-  put(c.xi.head<3>());
-  put(c.xi.segment<3>(3));
-  put(c.xi.tail<3>());
-  put(c.xi_raw.head<3>());
-  put(c.xi_raw.segment<3>(3));
-  put(c.xi_raw.tail<3>());
-  put(c.ref_j);
-  put(c.xi_I.head<3>());
-  put(c.gain * c.xi_D.head<3>());
-  put(c.x_d);
-  put(c.bs.w_hat);
-  put(c.bs.z1);
-  row[i++] = c.bs.alpha45.x();
-  row[i++] = c.bs.alpha45.y();
-  row[i++] = c.gain;
-  const VehicleMeasurement& me = state_.agent.measurement();
-  put(me.p);
-  put(me.v);
-  row[i++] = static_cast<double>(me.fix);
+  row[i++] = state_.battery.soc;
+  return i;
 }
 
 }  // namespace slung

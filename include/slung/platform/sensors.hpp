@@ -41,6 +41,16 @@ struct PlatformTruth {
   Vec3 omega_b = Vec3::Zero();  // angular velocity of {b} in {b} (rad/s)
   Vec3 wire_n = Vec3::UnitZ();  // unit vector from the suspension point toward the load, {n}
   double tension = 0.0;         // wire tension at the load cell (N)
+  // The rest of what the vehicle's hardware reads from the world (the worlds fill what they
+  // model; the defaults stand for "not modelled").
+  Vec3 cable_force = Vec3::Zero();  // load-cell force on the vehicle {n} (N), as the world's
+                                    // load cell integrates it over its sample period
+  Vec3 load_offset = Vec3::Zero();  // vehicle minus load position {n} (m): exact gimbal geometry
+  Eigen::Vector2d load_angles = Eigen::Vector2d::Zero();  // single lift: phi_L, theta_L (3.29)
+  Eigen::Vector2d load_rates = Eigen::Vector2d::Zero();   // their rates (rad/s)
+  double battery_soc = 1.0, battery_v = 0.0;  // battery monitor: state of charge (0..1), V
+  bool pilot_abort = false;                   // the safety pilot's abort switch (RC)
+  int catches = 0, misses = 0;  // Ch. 8 net: catches / passes outside the net seen so far
 };
 
 // ---------------------------------------------------------------------------------------------

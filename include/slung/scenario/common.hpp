@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "slung/scenario/controllers.hpp"
 #include "slung/scenario/reader.hpp"
 #include "slung/scenario/scenario.hpp"
 
@@ -28,7 +29,11 @@ void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs,
 void read_log(Section& root, SimRates& r);
 MbInitialBody read_initial(Section s, const Eigen::Vector3d& p_def);
 
-// model: recovery (recovery_scenario.cpp).
+// model: recovery (recovery_scenario.cpp), and its team's controller type (net_recovery).
 void read_recovery(Section& root, Scenario& sc, long long seed_override);
+ControllerType net_recovery_controller_type();
+
+// controller.period (a whole multiple of sim.dt) into r.control_period.
+void read_control_period(Section& ctl, SimRates& r);
 
 }  // namespace slung::scenario

@@ -4,7 +4,7 @@
 
 #include "slung/scenario/reader.hpp"
 #include "slung/platform/links.hpp"
-#include "slung/agent/vehicle_agent.hpp"
+#include "slung/agent/vehicle_sensors.hpp"
 
 namespace slung::scenario {
 

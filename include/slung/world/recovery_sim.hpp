@@ -1,21 +1,16 @@
-// Net-recovery world of Chapter 8 (Sections 8.2-8.5): two multirotors (6-dof rigid bodies with
-// their autopilots) carry a 5 x 3 m net (a rigid plate with rods) on two rigid cables to its top
-// corners, on the Udwadia-Kalaba engine; a fixed-wing (its own point-mass model and L1 pattern
-// autopilot, flying on a wandering code-GPS estimate) flies the rectangular pattern; the virtual
-// runway is aligned with its landing leg.
+// Net-recovery world of Chapter 8 (Sections 8.2-8.5), the plant: two multirotors (6-dof rigid
+// bodies with their autopilots) carry a 5 x 3 m net (a rigid plate with rods) on two rigid
+// cables to its top corners, on the Udwadia-Kalaba engine; a fixed-wing (its own point-mass
+// model and L1 pattern autopilot, flying on a wandering code-GPS estimate) flies the rectangular
+// pattern and broadcasts its RTK state; wind, ground, the multirotors' load cells and batteries,
+// the radio network, scripted faults (Section 8.4.6), and the catch: detect_net_crossing between
+// consecutive physics steps; on a catch the fixed-wing becomes a point body hanging in the net
+// on a 3-D spring-damper ("the net's give") from the crossing point, with the equal and opposite
+// force (and its torque) on the net. A setpoint with `release` drops the net.
 //
-// Control (Section 8.3): the fixed-wing broadcasts its RTK position/velocity over the network;
-// the coordinator (on uav1, at coordinator_period) predicts the impact, runs the supervisor,
-// the cross-track tracking generator (8.4)-(8.7) with the supervisor's gain profile, the net law
-// (8.8) (stable sign) and the along-track profile started at r0, and forms the mission velocity
-// (8.9); each multirotor runs the Chapter 7 passivity Design 2 (adaptive bias for the net's
-// pull) on a two-vehicle graph at control_period, from its own (delayed, extrapolated) GNSS
-// position and the other's broadcast. Failsafes (Section 8.4.6) on each vehicle's load cell,
-// battery, link and RTK state; abort releases the net and flies the multirotors apart.
-//
-// Catch: detect_net_crossing between consecutive physics steps; on a catch the fixed-wing
-// becomes a point body hanging in the net on a 3-D spring-damper ("the net's give") from the
-// crossing point, with the equal and opposite force (and its torque) on the net.
+// The multirotors' on-board software (coordinator, supervisor, failsafes, formation) is the
+// net_recovery controller (control/net_recovery_controller.hpp) in each vehicle's agent, stepped
+// with the plant by the scheduler (sim/simulation.hpp): RecoverySim.
 //
 // Frames {n} NED (ground at z = ground_z), runway frame {p} (virtual_runway.hpp); SI units.
 // No I/O; step() does not allocate.
@@ -27,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "slung/control/passivity.hpp"
+#include "slung/control/failsafe.hpp"
 #include "slung/control/supervisor.hpp"
 #include "slung/dynamics/fixed_wing.hpp"
 #include "slung/dynamics/multibody.hpp"
@@ -35,10 +30,10 @@
 #include "slung/dynamics/net_catch.hpp"
 #include "slung/platform/links.hpp"
 #include "slung/platform/sensors.hpp"
-#include "slung/agent/vehicle_agent.hpp"
 #include "slung/sim/integrators.hpp"
-#include "slung/world/multibody_sim.hpp"
 #include "slung/sim/scheduler.hpp"
+#include "slung/sim/simulation.hpp"
+#include "slung/world/multibody_sim.hpp"
 
 namespace slung {
 
@@ -74,7 +69,6 @@ struct RecoverySimModel {
   SimRates rates;  // control_period: formation control and failsafes; sensor_period: load cells
   IntegratorKind integrator = IntegratorKind::kRk4;
   Rk45Options rk45;
-  double coordinator_period = 0.1;  // s (the thesis' 10 Hz net-recovery coordinator)
 
   // Fixed-wing.
   double fw_mass = 1.5;  // kg
@@ -87,24 +81,14 @@ struct RecoverySimModel {
   GnssParams fw_rtk_gnss;         // what it broadcasts (RTK)
   DragParams fw_drag{0.0, 0.05};  // after the catch (motor cut, no lift)
 
-  // Runway, coordinator, supervisor.
+  // The runway (for the truth logged in its frame) and the impact gate of the logged truth
+  // time to impact; the vehicles' own copies are in the controller.
   VirtualRunway runway;
-  AlongTrackParams along;
-  double along_hold_gain = 0.5;  // 1/s, along-track position hold outside the start profile
-  // 1/s: during start, v += along_gain (x_profile - x_net); 0 = the profile purely open loop.
-  double along_gain = 0.5;
-  double along_hold_speed = 3.0;  // m/s
-  double along_brake = 3.0;       // m/s^2, along-track slew (hold, brake after the catch)
-  double crossing_gate = 30.0;    // m, plane crossings farther from the net centre are ignored
-  SupervisorParams supervisor;
   ImpactGate gate;
-  std::array<TrackingGeneratorParams, 3> profiles{tuning_profile(GainProfile::kCruise),
-                                                  tuning_profile(GainProfile::kNormal),
-                                                  tuning_profile(GainProfile::kHighGain)};
+  double crossing_gate = 30.0;  // m, plane crossings farther from the net centre are ignored
 
-  // Formation (Chapter 7, Design 2) on a two-vehicle graph; x_d sets the separation.
-  PassivityParams passivity;
-  double abort_k_v = 2.0;  // 1/s, velocity loop of the abort manoeuvre
+  // The multirotors' controller (controller.type, default net_recovery).
+  std::shared_ptr<const ControllerSpec> controller;
 
   // Platform.
   std::array<GnssParams, 2> uav_gnss;
@@ -114,9 +98,6 @@ struct RecoverySimModel {
   NetworkParams network;  // nodes 0: fw, 1: uav1, 2: uav2
   BatteryParams battery;
   std::array<double, 2> battery_soc0{1.0, 1.0};
-  FailsafeParams failsafe;
-  bool weight_after_catch = true;  // keep the weight failsafe armed once the fixed-wing is caught
-  AbortParams abort;
 
   // Catch and ground.
   double catch_stiffness = 25.0;  // N/m
@@ -165,9 +146,8 @@ struct RecoverySimState {
   ActiveSet active;
   WindState wind;
   std::array<AutopilotSetpoint, 2> setpoint{};
-  std::array<Vec3, 2> F_cmd{};
-  std::array<Vec3, 2> cable_force_meas{}, cable_force_int{};
-  double cable_int_time = 0.0;
+  std::array<Vec3, 2> F_cmd{};  // the force each autopilot was asked for (N, {n})
+  MbLoadCells cells;            // load cell at each multirotor
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
   // Fixed-wing.
@@ -178,36 +158,10 @@ struct RecoverySimState {
   bool fw_nav_valid = false;
   bool caught = false;
   Vec3 catch_point_net = Vec3::Zero();  // attachment in the net frame
-  // Multirotor navigation and links.
-  std::array<GnssSample, 2> gnss{};
-  std::array<bool, 2> gnss_valid{false, false};
-  std::array<Vec3, 2> p_est{}, v_est{};
-  std::array<Message, 2> nb_msg{};  // latest state message from the other multirotor
-  std::array<bool, 2> nb_valid{false, false};
-  Message fw_msg;  // latest fixed-wing message received by uav1
-  bool fw_msg_valid = false;
-  std::array<double, 2> last_rx{0.0, 0.0};
+  // The multirotors' hardware: batteries, the safety pilots' abort switches.
   std::array<BatteryState, 2> battery{};
   std::array<bool, 2> pilot_abort{false, false};
-  // Formation.
-  std::array<PassivityVehicleState, 2> pv{};
-  std::vector<Vec3> z_d;
-  std::array<std::vector<Vec3>, 2> z, z_dot;  // each vehicle's view of the one edge
-  MissionSetpoint mission;
-  double t_mission = 0.0;  // s, coordinator tick of `mission`
-  // Coordinator.
-  SupervisorState sup;
-  SupervisorOutput sup_out;
-  TrackingState gen;
-  AlongTrackPlan plan;
-  AlongTrackState along;
-  double v_along = 0.0, a_along = 0.0;  // along-track command outside the profile
-  double x_hold = 0.0;                  // m, along-track hold target
-  double x_ref = 0.0;                   // m, along-track reference position (logged)
-  bool catch_flag = false, miss_flag = false;
-  FailsafeState failsafe;
-  bool released = false;
-  AbortCommand abort_cmd;
+  bool released = false;  // the net was dropped
   std::vector<unsigned char> fault_fired;
   // Catch geometry of the previous step.
   NetRectangle net_prev;
@@ -217,27 +171,20 @@ struct RecoverySimState {
   int n_events = 0;
 };
 
-class RecoverySim {
+// The plant side of the scheduler's Plant contract (sim/simulation.hpp).
+class RecoveryPlant {
  public:
-  const VehicleAgent& agent(int k) const { return agents_[static_cast<std::size_t>(k)]; }
+  using Model = RecoverySimModel;
   // Throws std::invalid_argument on an invalid sensor or network configuration.
-  RecoverySim(const RecoverySimModel& model, std::uint64_t seed);
+  RecoveryPlant(const RecoverySimModel& model, std::uint64_t seed);
 
-  std::optional<std::string> step();
-  bool done() const { return state_.tick >= div_.total_steps; }
-  bool log_due() const { return state_.tick % div_.log_every == 0; }
-  long total_steps() const { return div_.total_steps; }
   const RecoverySimModel& model() const { return model_; }
   const RecoverySimState& state() const { return state_; }
+  RecoverySimState& mutable_state() { return state_; }
   const MbWorkspace& workspace() const { return ws_; }
-
-  std::vector<std::string> columns() const;
-  void log_row(double* row);
-
   // Applied loads at state x and time t (thrust, drag, ground, snag, catch spring).
   void loads(double t, const MbVector& x, MbLoads& out) const;
   void derivative(double t, const MbVector& x, MbVector& dx);
-
   // The net as a rectangle at state x, and the fixed-wing's position/velocity now.
   NetRectangle net_rectangle(const MbVector& x) const;
   Vec3 fw_position() const;
@@ -245,26 +192,49 @@ class RecoverySim {
   // Spring-damper force on the fixed-wing from the net (zero before the catch), at x.
   Vec3 catch_force(const MbVector& x) const;
 
+  // Plant contract.
+  int vehicles() const { return 2; }
+  const ControllerSpec* controller_spec() const { return model_.controller.get(); }
+  AgentSetup agent_setup(int k) const;
+  std::size_t inbox_capacity() const { return 128; }
+  double time() const { return state_.t; }
+  long tick() const { return state_.tick; }
+  double dt() const { return model_.rates.dt; }
+  const SchedulerDividers& dividers() const { return div_; }
+  bool radio_every_tick() const { return false; }  // the agents read their radio each control tick
+  void apply_initial(int k, const Setpoint& sp);
+  void start();
+  void begin_tick();
+  void truth(int k, PlatformTruth& x) const;
+  void deliver(int k, Inbox& ib) { net_.deliver(state_.t, k + 1, ib); }
+  void send(int, const Message& m) { net_.send(m, state_.t); }
+  void apply(int k, const Setpoint& sp, double dt_control);
+  void on_event(int k, const AgentEvent& e);
+  void end_control();
+  std::optional<std::string> advance();
+  void columns(std::vector<std::string>& c) const;
+  int log_row(double* row);
+  void team_truth(TeamTruth& tt);
+
  private:
-  void sense(double dt);
-  void control();
-  void coordinate(double dtc, bool full);
   void inject_faults();
   void detect_crossing();
+  void release_net();
   void add_event(const char* kind, const char* what, double value = 0.0);
   RecoverySimModel model_;
+  std::uint64_t seed_;
   SchedulerDividers div_;
-  long coord_every_ = 1;
-  Vec3 offset_ = Vec3::Zero();  // p_offset: multirotor centroid -> net centre ({n})
   RecoverySimState state_;
   MbWorkspace ws_;
   MbLoads loads_;
   MbVector dx_;
   RkBuffers<MbVector> buf_;
-  std::array<VehicleAgent, 2> agents_;
   GnssReceiver fw_nav_gnss_, fw_rtk_gnss_;
   Network net_;
-  std::array<Inbox, 2> inbox_;
+  std::array<Vec3, 2> truth_p_{};
 };
+
+// The net-recovery world with the two multirotors' agents.
+using RecoverySim = Simulation<RecoveryPlant>;
 
 }  // namespace slung

@@ -1,7 +1,8 @@
 // Single-lift world: the Kane plant (3.29) with a 6-dof multirotor attitude and its autopilot,
-// wind and drag, the on-board sensors and navigation (agent), the Chapter 3 controller, composed by
-// a multi-rate scheduler. Model (immutable) / State (explicit) / outputs are separate; step() does
-// not allocate.
+// wind and drag, and the truth the vehicle's sensors look at. The vehicle's agent (sensors,
+// navigation, the controller named by controller.type) is stepped with it by the scheduler
+// (sim/simulation.hpp): SingleLiftSim. Model (immutable) / State (explicit) / outputs are
+// separate; step() does not allocate.
 #pragma once
 
 #include <cstdint>
@@ -9,13 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "slung/control/single_lift_controller.hpp"
+#include <memory>
+
+#include "slung/agent/controller.hpp"
 #include "slung/dynamics/kane_single_lift.hpp"
 #include "slung/dynamics/multirotor.hpp"
 #include "slung/dynamics/wind.hpp"
-#include "slung/agent/vehicle_agent.hpp"
+#include "slung/platform/sensors.hpp"
 #include "slung/sim/integrators.hpp"
 #include "slung/sim/scheduler.hpp"
+#include "slung/sim/simulation.hpp"
 
 namespace slung {
 
@@ -25,8 +29,6 @@ struct SingleLiftInitial {
   double phi_L = 0.0, theta_L = 0.0, dphi_L = 0.0, dtheta_L = 0.0;  // rad, rad/s
   double yaw = 0.0;                                                 // rad
 };
-
-enum class ControllerKind { kNone, kCh3 };
 
 struct SingleLiftModel {
   KaneParams plant;      // true masses, wire, pivot damping
@@ -38,10 +40,10 @@ struct SingleLiftModel {
   SimRates rates;
   IntegratorKind integrator = IntegratorKind::kRk4;
   Rk45Options rk45;
-  ControllerKind controller = ControllerKind::kCh3;
-  Ch3ControllerParams ch3;
-  Eigen::Vector3d open_loop_force = Eigen::Vector3d::Zero();  // for kNone (N, {n})
-  VehicleSensorParams sensors;  // the multirotor's on-board sensors and navigation
+  // The vehicle's controller (controller.type; slung/scenario/controllers.hpp) and its on-board
+  // sensors and navigation.
+  std::shared_ptr<const ControllerSpec> controller;
+  VehicleSensorParams sensors;
 };
 
 // Plant state vector: [p(3), v(3), ph, th, ph', th', q(w,x,y,z), omega_b(3)].
@@ -53,13 +55,9 @@ struct SingleLiftState {
   SingleLiftX x = SingleLiftX::Zero();
   WindState wind;
   AutopilotSetpoint setpoint;
-  Eigen::Vector3d F_cmd = Eigen::Vector3d::Zero();
-  SingleLiftMeasurement meas;
-  Ch3ControllerState ctrl;
-  VehicleAgent agent;  // sensors + navigation: what the controller sees of p and v
-  // Load angles (3.29) from the agent's wire direction and their filtered derivative.
-  Eigen::Vector2d enc = Eigen::Vector2d::Zero(), enc_rate = Eigen::Vector2d::Zero();
-  double enc_t = -1.0;
+  Eigen::Vector3d F_cmd = Eigen::Vector3d::Zero();  // the force the autopilot was asked for
+  BatteryState battery;
+  double tension_sensed = 0.0;  // wire tension when the sensors last looked (N)
   double rk45_h = 1e-3;
   Rk45Stats rk45_stats;
 };
@@ -71,34 +69,53 @@ struct SingleLiftOutputs {
   double phi_L, theta_L, dphi_L, dtheta_L, tension, length;
 };
 
-class SingleLiftSim {
+// The plant side of the scheduler's Plant contract (sim/simulation.hpp).
+class SingleLiftPlant {
  public:
-  SingleLiftSim(const SingleLiftModel& model, std::uint64_t seed);
-
-  // One physics step with the scheduled sensor and control updates at its start.
-  // Returns an error message when the state went non-finite or an invariant broke.
-  std::optional<std::string> step();
+  using Model = SingleLiftModel;
+  SingleLiftPlant(const SingleLiftModel& model, std::uint64_t seed);
 
   const SingleLiftModel& model() const { return model_; }
   const SingleLiftState& state() const { return state_; }
   SingleLiftState& mutable_state() { return state_; }
-  long total_steps() const { return rates_.total_steps; }
-  bool done() const { return state_.tick >= rates_.total_steps; }
-  bool log_due() const { return state_.tick % rates_.log_every == 0; }
-
   SingleLiftOutputs outputs() const;
-  // Column names of the log (LOGS.md) and the values of one row at the current state.
-  static std::vector<std::string> columns();
-  void log_row(double* row) const;
-
   // Plant derivative with the current held command (exposed for tests).
   void derivative(double t, const SingleLiftX& x, SingleLiftX& dx) const;
 
+  // Plant contract.
+  int vehicles() const { return 1; }
+  const ControllerSpec* controller_spec() const { return model_.controller.get(); }
+  AgentSetup agent_setup(int k) const;
+  std::size_t inbox_capacity() const { return 1; }
+  double time() const { return state_.t; }
+  long tick() const { return state_.tick; }
+  double dt() const { return model_.rates.dt; }
+  const SchedulerDividers& dividers() const { return rates_; }
+  bool radio_every_tick() const { return false; }
+  // The world starts with zero thrust: the first update is at t = 0, before any physics.
+  void apply_initial(int, const Setpoint&) {}
+  void start() {}
+  void begin_tick() {}
+  void truth(int k, PlatformTruth& x);
+  void deliver(int, Inbox&) {}  // one vehicle: no radio
+  void send(int, const Message&) {}
+  void apply(int k, const Setpoint& sp, double dt_control);
+  void on_event(int, const AgentEvent&) {}
+  void end_control() {}
+  std::optional<std::string> advance();
+  void columns(std::vector<std::string>& c) const;
+  int log_row(double* row) const;
+  void team_truth(TeamTruth& tt);
+
  private:
-  void sense_and_control();
   SingleLiftModel model_;
+  std::uint64_t seed_;
   SchedulerDividers rates_;
   SingleLiftState state_;
+  Vec3 truth_p_ = Vec3::Zero();
 };
+
+// The single-lift world with its vehicle's agent.
+using SingleLiftSim = Simulation<SingleLiftPlant>;
 
 }  // namespace slung

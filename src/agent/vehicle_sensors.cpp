@@ -1,4 +1,7 @@
-#include "slung/agent/vehicle_agent.hpp"
+#include "slung/agent/vehicle_sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace slung {
 
@@ -12,7 +15,7 @@ std::string validate(const VehicleSensorParams& p, double dt) {
   return {};
 }
 
-void VehicleAgent::init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
+void VehicleSensors::init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
                         const Vec3& v0) {
   p_ = p;
   g_ = p.imu.g;
@@ -21,9 +24,13 @@ void VehicleAgent::init(const VehicleSensorParams& p, double dt, std::uint64_t s
   m_.v = v0;
   have_gnss_ = false;
   gnss_count_ = 0;
-  battery_init(p.battery, battery_, p.battery_soc0);
-  m_.battery_soc = battery_.soc;
-  m_.battery_v = battery_.voltage;
+  enc_t_ = -1.0;
+  m_.exact = p.perfect;
+  // Before the first sample of the battery monitor: its initial state.
+  BatteryState b;
+  battery_init(p.battery, b, p.battery_soc0);
+  m_.battery_soc = b.soc;
+  m_.battery_v = b.voltage;
   if (p.perfect) return;
   // One stream per sensor, from the vehicle's seed.
   gnss_.init(p.gnss, dt, seed * 8 + 1);
@@ -36,8 +43,14 @@ void VehicleAgent::init(const VehicleSensorParams& p, double dt, std::uint64_t s
   nav_.init(np, p0, v0);
 }
 
-void VehicleAgent::sense(double t, const PlatformTruth& x) {
+void VehicleSensors::sense(double t, const PlatformTruth& x, bool sensor_tick) {
   m_.t = t;
+  // The battery monitor, the pilot's switch and the net's catch detection read exactly.
+  m_.battery_soc = x.battery_soc;
+  m_.battery_v = x.battery_v;
+  m_.pilot_abort = x.pilot_abort;
+  m_.catches = x.catches;
+  m_.misses = x.misses;
   if (p_.perfect) {
     m_.p = x.p;
     m_.v = x.v;
@@ -45,8 +58,13 @@ void VehicleAgent::sense(double t, const PlatformTruth& x) {
     m_.euler = euler_zyx(x.R);
     m_.tension = x.tension;
     m_.tension_scale = 1.0;
+    m_.cable_force = x.cable_force;
+    m_.load_offset = x.load_offset;
     m_.wire_n = x.wire_n;
     m_.wire_t = t;
+    m_.load_angles = x.load_angles;
+    m_.load_rates = x.load_rates;
+    m_.gnss_valid = true;
     return;
   }
   // Attitude: gyro-propagated, corrected toward the (delayed, noisy) telemetry.
@@ -101,12 +119,24 @@ void VehicleAgent::sense(double t, const PlatformTruth& x) {
     m_.acc = R * (f_b_ - e.accel_bias) + g_ * Vec3::UnitZ();
   m_.fix = have_gnss_ ? last_gnss_.fix : GnssFix::kLost;
   m_.gnss_age = have_gnss_ ? t - last_gnss_.t_meas : t;
-}
-
-void VehicleAgent::draw(double thrust, double dt) {
-  battery_step(p_.battery, battery_, thrust, dt);
-  m_.battery_soc = battery_.soc;
-  m_.battery_v = battery_.voltage;
+  m_.gnss_valid = have_gnss_;
+  m_.cable_force = x.cable_force;
+  if (sensor_tick) {
+    // (3.29) p_L - p = L [sin th, -sin ph cos th, cos ph cos th]: the angles of the measured
+    // wire direction; their rates by a first-order filtered difference of new encoder samples.
+    const Vec3& q = m_.wire_n;
+    const Eigen::Vector2d a(std::atan2(-q.y(), q.z()), std::asin(std::clamp(q.x(), -1.0, 1.0)));
+    if (enc_t_ < 0.0) {
+      m_.load_angles = a;
+      enc_t_ = m_.wire_t;
+    } else if (m_.wire_t > enc_t_) {
+      const double h = m_.wire_t - enc_t_;
+      const double tau = p_.wire_rate_tau;
+      m_.load_rates += h / (tau + h) * ((a - m_.load_angles) / h - m_.load_rates);
+      m_.load_angles = a;
+      enc_t_ = m_.wire_t;
+    }
+  }
 }
 
 }  // namespace slung

@@ -1,10 +1,11 @@
-// The on-board side of one vehicle (thesis Ch. 2: DUNE tasks on each multirotor): its sensors
-// and navigation. Every tick the world hands the agent the truth its sensors look at; the
-// agent turns it into the samples its controller may use (RTK GNSS, IMU, attitude telemetry,
-// load cell) and a navigation estimate (raw delayed GNSS or the Ch. 9 IMU/GNSS fusion). The
-// controller of the vehicle sees only VehicleMeasurement and its inbox, never the truth.
-// With the `perfect` profile the measurement is the truth of the current tick (the simulator's
-// earlier behaviour, bit for bit). Frames {n} NED, {b} body; SI units. No allocation after init.
+// The sensing half of one vehicle's agent (thesis Ch. 2: DUNE tasks on each multirotor): its
+// sensors and navigation. Every tick the world hands it the truth its sensors look at
+// (PlatformTruth); it turns that into the samples the vehicle's controller may use (RTK GNSS,
+// IMU, attitude telemetry, load cell, gimbal encoders, battery monitor) and a navigation estimate
+// (raw delayed GNSS or the Ch. 9 IMU/GNSS fusion): VehicleMeasurement. The controller sees only
+// that and its radio, never the truth (agent/agent.hpp). With the `perfect` profile the
+// measurement is the truth of the current tick. Frames {n} NED, {b} body; SI units. No allocation
+// after init.
 #pragma once
 
 #include <cstdint>
@@ -50,16 +51,30 @@ struct VehicleMeasurement {
   double wire_t = 0.0;
   double battery_soc = 1.0;  // state of charge (0..1)
   double battery_v = 0.0;    // V
+  // Load-cell force vector on the vehicle ({n}, N: the world's cable force over the sample
+  // period; a modelled cell's error is tension_scale, so the cell reads cable_force *
+  // tension_scale), and with perfect sensors (exact = true) the exact vehicle-minus-load offset
+  // ({n}, m) the gimbal geometry gives.
+  Vec3 cable_force = Vec3::Zero();
+  bool exact = false;
+  Vec3 load_offset = Vec3::Zero();
+  // Single lift (3.29): load angles phi_L, theta_L and their rates from the encoders (exact with
+  // perfect sensors; else the angles of the measured wire direction and a filtered difference of
+  // new encoder samples, wire_rate_tau), refreshed on the sensor grid.
+  Eigen::Vector2d load_angles = Eigen::Vector2d::Zero(), load_rates = Eigen::Vector2d::Zero();
+  bool gnss_valid = false;  // at least one GNSS sample has arrived
+  bool pilot_abort = false;  // the safety pilot's abort switch
+  int catches = 0, misses = 0;  // Ch. 8: net catches / misses detected so far
 };
 
-class VehicleAgent {
+class VehicleSensors {
  public:
   void init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
             const Vec3& v0);
-  // Every physics tick, before the controllers run.
-  void sense(double t, const PlatformTruth& truth);
-  // The charge drawn by the rotors over dt at total thrust T (N).
-  void draw(double thrust, double dt);
+  // Perfect sensors look at the truth on the world's sensor grid (sensor_tick); modelled ones
+  // every physics tick (they keep their own rates and delays). Before the controller runs.
+  bool due(bool sensor_tick) const { return sensor_tick || !p_.perfect; }
+  void sense(double t, const PlatformTruth& truth, bool sensor_tick);
   const VehicleMeasurement& measurement() const { return m_; }
   const VehicleSensorParams& params() const { return p_; }
   long gnss_samples() const { return gnss_count_; }
@@ -72,7 +87,6 @@ class VehicleAgent {
   LoadCell load_cell_;
   GimbalEncoders gimbal_;
   Navigation nav_;
-  BatteryState battery_;
   Quat q_att_ = Quat::Identity();
   bool have_att_ = false;
   double last_imu_t_ = -1.0;
@@ -82,6 +96,7 @@ class VehicleAgent {
   bool have_gnss_ = false;
   long gnss_count_ = 0;
   double g_ = 9.81;
+  double enc_t_ = -1.0;  // time of the last encoder sample used for the load angles
 };
 
 }  // namespace slung
