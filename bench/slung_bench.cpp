@@ -13,6 +13,7 @@
 
 #include <memory>
 
+#include "slung/control/controllers.hpp"
 #include "slung/scenario/scenario.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/recovery_sim.hpp"
@@ -30,16 +31,17 @@ slung::SingleLiftModel ch3_model(bool closed_loop) {
   m.rates.duration = 1e9;
   m.initial.theta_L = 0.2;
   if (closed_loop) {
-    m.controller = slung::ControllerKind::kCh3;
-    m.ch3.backstepping.model = m.plant;
-    m.ch3.backstepping.model.d = 0.05;
-    m.ch3.backstepping.model.epsilon = 0.01;
-    m.ch3.trajectory.waypoints = {{Eigen::Vector3d(20, 0, -10), 0.0},
-                                  {Eigen::Vector3d(0, 0, -10), 0.0}};
-    m.ch3.shaper_enabled = m.ch3.feedback_enabled = m.ch3.sigmoid_enabled = true;
+    auto spec = std::make_shared<slung::BacksteppingSpec>();
+    slung::Ch3ControllerParams& c = spec->params;
+    c.backstepping.model = m.plant;
+    c.backstepping.model.d = 0.05;
+    c.backstepping.model.epsilon = 0.01;
+    c.trajectory.waypoints = {{Eigen::Vector3d(20, 0, -10), 0.0},
+                              {Eigen::Vector3d(0, 0, -10), 0.0}};
+    c.shaper_enabled = c.feedback_enabled = c.sigmoid_enabled = true;
+    m.controller = spec;
   } else {
-    m.controller = slung::ControllerKind::kNone;
-    m.open_loop_force = Eigen::Vector3d(0, 0, -2.75 * 9.81);
+    m.controller = slung::constant_force(Eigen::Vector3d(0, 0, -2.75 * 9.81));
   }
   return m;
 }
@@ -64,6 +66,7 @@ slung::MultibodySimModel ring_model(int n, bool rigid_load) {
   using Eigen::Vector3d;
   const Ring g = ring_geometry(n, rigid_load);
   slung::MultibodySimModel w;
+  auto open_loop = std::make_shared<slung::OpenLoopSpec>();  // each uav pulls outward, constant
   const double pull = g.m_load * 9.81 * (g.radius - g.r_load) / (n * g.h);
   for (int k = 0; k < n; ++k) {
     const double a = 2 * std::numbers::pi * k / n;
@@ -72,7 +75,9 @@ slung::MultibodySimModel ring_model(int n, bool rigid_load) {
     u.params.mass = g.m_uav;
     u.params.drag = {};
     u.autopilot.mode = slung::AutopilotMode::kIdealForce;
-    u.force = Vector3d(pull * std::cos(a), pull * std::sin(a), -(g.m_uav + g.m_load / n) * 9.81);
+    open_loop->vehicles.push_back(
+        {Vector3d(pull * std::cos(a), pull * std::sin(a), -(g.m_uav + g.m_load / n) * 9.81),
+         Vector3d::Zero(), 0.0});
     w.uavs.push_back(u);
     w.mb.bodies.push_back({"uav", slung::BodyKind::kRigid, u.params.mass, u.params.inertia});
     slung::MbInitialBody in;
@@ -96,7 +101,7 @@ slung::MultibodySimModel ring_model(int n, bool rigid_load) {
     c.length = g.len;
     w.mb.cables.push_back(c);
   }
-  w.controller = slung::MbControllerKind::kNone;
+  w.controller = open_loop;
   w.rates.duration = 1e9;
   return w;
 }
@@ -105,7 +110,7 @@ slung::MultibodySimModel ring_model(int n, bool rigid_load) {
 double overstretch(const slung::MultibodySim& sim) {
   double e = 0;
   for (std::size_t i = 0; i < sim.model().mb.cables.size(); ++i)
-    e = std::max(e, sim.workspace().cable[i].length - sim.model().mb.cables[i].length);
+    e = std::max(e, sim.plant().workspace().cable[i].length - sim.model().mb.cables[i].length);
   return e;
 }
 double overstretch(const slung::SingleLiftSim&) {

@@ -7,6 +7,10 @@
 #include <cstdlib>
 #include <new>
 
+#include "slung/control/controllers.hpp"
+#include "slung/control/net_recovery_controller.hpp"
+#include "slung/guidance/formation_path.hpp"
+#include "slung/math/graph.hpp"
 #include "slung/platform/links.hpp"
 #include "slung/platform/navigation.hpp"
 #include "slung/platform/sensors.hpp"
@@ -53,11 +57,14 @@ SingleLiftModel full_model(AutopilotMode mode, IntegratorKind integ) {
   m.wind.dryden.enabled = true;
   m.wind.dryden.sigma = Eigen::Vector3d(0.5, 0.5, 0.2);
   m.rates.duration = 10.0;
-  m.ch3.backstepping.model = m.plant;
-  m.ch3.backstepping.model.d = 0.05;
-  m.ch3.backstepping.model.epsilon = 0.01;
-  m.ch3.trajectory.waypoints = {{Eigen::Vector3d(5, 0, -10), 0.0}};
-  m.ch3.shaper_enabled = m.ch3.feedback_enabled = m.ch3.sigmoid_enabled = true;
+  auto spec = std::make_shared<BacksteppingSpec>();
+  Ch3ControllerParams& c = spec->params;
+  c.backstepping.model = m.plant;
+  c.backstepping.model.d = 0.05;
+  c.backstepping.model.epsilon = 0.01;
+  c.trajectory.waypoints = {{Eigen::Vector3d(5, 0, -10), 0.0}};
+  c.shaper_enabled = c.feedback_enabled = c.sigmoid_enabled = true;
+  m.controller = spec;
   return m;
 }
 
@@ -125,7 +132,7 @@ MultibodySimModel three_lift(bool rigid_load) {
   load.p = Eigen::Vector3d(0, 0, -10 + 0.1 + std::sqrt(4.0 - 2.25));
   w.initial.push_back(load);
   w.load = 3;
-  w.controller = MbControllerKind::kCancelConstraint;
+  w.controller = std::make_shared<CancelConstraintSpec>();
   w.wind.mean = Eigen::Vector3d(1, 2, 0);
   w.rates.duration = 3.0;
   return w;
@@ -150,7 +157,8 @@ TEST(NoAllocation, MultibodyRigidLoad) {
 // neighbours' messages) inside the guarded loop.
 TEST(NoAllocation, MultibodyPathFollowing) {
   MultibodySimModel w;
-  PathFollowingParams& p = w.path_following;
+  auto spec = std::make_shared<PathFollowingSpec>();
+  PathFollowingParams& p = spec->params;
   p.path.speed = {0.5, 3.0, 0.0, 5.0, 10.0, 20.0};
   for (int k = 0; k < 3; ++k) {
     p.path.mu.push_back(1.0);
@@ -180,7 +188,7 @@ TEST(NoAllocation, MultibodyPathFollowing) {
   w.initial.push_back(load);
   w.initially_slack = {false, false, false};
   w.load = 3;
-  w.controller = MbControllerKind::kPathFollowing;
+  w.controller = spec;
   w.rates.duration = 3.0;
   w.rates.dt = 0.01;
   w.rates.control_period = 0.01;
@@ -193,8 +201,9 @@ TEST(NoAllocation, MultibodyPathFollowing) {
   w.links = NetworkParams::full_mesh(3, proto, 0.01);
   MultibodySim sim(w, 3);
   expect_no_allocation(sim);
-  EXPECT_GT(sim.state().pf[0].gamma, 1.0);  // it moved along the path
-  EXPECT_GT(sim.state().agents[0].gnss_samples(), 20);
+  const auto& pf = dynamic_cast<const PathFollowingController&>(sim.agent(0).controller());
+  EXPECT_GT(pf.state().gamma, 1.0);  // it moved along the path
+  EXPECT_GT(sim.agent(0).sensors().gnss_samples(), 20);
   EXPECT_GT(sim.state().net.stats(0).dropped_outage, 0);
 }
 
@@ -325,13 +334,17 @@ TEST(NoAllocation, RecoverySimCatchAndAbort) {
       m.mb.cables.push_back(c);
     }
     m.initial.push_back(net0);
-    m.passivity.graph = complete_graph(2);
-    m.passivity.x_d = {m.initial[0].p, m.initial[1].p};
+    auto team = std::make_shared<NetRecoverySpec>();
+    team->params.passivity.graph = complete_graph(2);
+    team->params.passivity.x_d = {m.initial[0].p, m.initial[1].p};
     m.network = NetworkParams::full_mesh(3, LinkParams{}, 0.0);
     m.wind.mean = Vec3(-3.5, 0, 0);
     m.wind.dryden.enabled = true;
     m.wind.dryden.sigma = Vec3(0.3, 0.3, 0.1);
     m.rates = {0.002, 25.0, 0.02, 0.01, 0.02};
+    net_recovery_plan(team->params, m.runway, m.gate, m.initial[0].p, m.initial[1].p,
+                      m.initial[2].p, 0.6, m.rates.dt, m.rates.control_period);
+    m.controller = team;
     if (with_fault) m.faults.push_back({RecoveryFaultKind::kPilot, 14.0, 0});
     RecoverySim sim(m, 3);
     expect_no_allocation(sim);

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "slung/dynamics/kane_single_lift.hpp"
+#include "slung/control/controllers.hpp"
 #include "slung/world/single_lift_sim.hpp"
 
 using namespace slung;
@@ -39,8 +40,7 @@ SingleLiftModel passive_model(double dt, double duration, const Vector3d& F) {
   m.uav.drag = {};
   m.load_drag = {};
   m.autopilot.mode = AutopilotMode::kIdealForce;
-  m.controller = ControllerKind::kNone;
-  m.open_loop_force = F;
+  m.controller = constant_force(F);
   m.rates = {dt, duration, dt, dt, dt};
   return m;
 }

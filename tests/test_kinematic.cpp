@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 
+#include "slung/control/controllers.hpp"
 #include "slung/io/run.hpp"
 #include "slung/control/kinematic.hpp"
 
@@ -91,8 +92,11 @@ FinalError final_error(scenario::Scenario sc, const std::vector<std::pair<double
     EXPECT_FALSE(sim.step().has_value());
   }
   FinalError r;
-  for (const KinematicVehicleState& s : sim.state().kv)
+  for (int k = 0; k < sim.vehicles(); ++k) {
+    const KinematicVehicleState& s =
+        dynamic_cast<const KinematicController&>(sim.agent(k).controller()).state();
     r.deg = std::max({r.deg, std::abs(s.mu_err), std::abs(s.l_err)});
+  }
   r.deg /= kDeg;
   r.late_snaps = sim.state().snaps - snaps_before;
   return r;

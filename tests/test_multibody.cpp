@@ -8,6 +8,7 @@
 #include <random>
 
 #include "slung/dynamics/multibody.hpp"
+#include "slung/control/controllers.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/single_lift_sim.hpp"
 
@@ -31,8 +32,10 @@ MultibodySimModel single_lift_mb(double dt, double duration, const Vector3d& F) 
   u.params.mass = 2.5;
   u.params.drag = {};
   u.autopilot.mode = AutopilotMode::kIdealForce;
-  u.force = F;
   w.uavs = {u};
+  auto ol = std::make_shared<OpenLoopSpec>();
+  ol->vehicles = {OpenLoopVehicle{F, Vector3d::Zero(), 0.0}};
+  w.controller = ol;
   w.load = 1;
   w.load_drag = {};
   w.rates = {dt, duration, dt, dt, dt};
@@ -135,8 +138,7 @@ TEST(Multibody, AgreesWithKaneModel) {
   k.uav.drag = {};
   k.load_drag = {};
   k.autopilot.mode = AutopilotMode::kIdealForce;
-  k.controller = ControllerKind::kNone;
-  k.open_loop_force = F;
+  k.controller = constant_force(F);
   k.rates = {1e-3, 10.0, 1e-3, 1e-3, 1e-3};
   k.initial.phi_L = 0.3;
   k.initial.theta_L = -0.4;
@@ -144,7 +146,7 @@ TEST(Multibody, AgreesWithKaneModel) {
   k.initial.dtheta_L = -0.1;
   k.initial.v = Vector3d(0.5, 0.2, 0.0);
   SingleLiftSim kane(k, 1);
-  const SingleLiftOutputs o = kane.outputs();
+  const SingleLiftOutputs o = kane.plant().outputs();
   MultibodySimModel w = single_lift_mb(1e-3, 10.0, F);
   w.initial[0].p = o.p;
   w.initial[0].v = o.v;
@@ -155,7 +157,7 @@ TEST(Multibody, AgreesWithKaneModel) {
   while (!kane.done()) {
     ASSERT_FALSE(kane.step().has_value());
     ASSERT_FALSE(mb.step().has_value());
-    const SingleLiftOutputs ko = kane.outputs();
+    const SingleLiftOutputs ko = kane.plant().outputs();
     const MultibodyModel& m = mb.model().mb;
     worst = std::max({worst, (mb_position(m, mb.state().x, 0) - ko.p).norm(),
                       (mb_position(m, mb.state().x, 1) - ko.p_L).norm()});
@@ -250,6 +252,8 @@ MultibodySimModel three_lift(double duration, bool stabilized, bool manoeuvre = 
   w.load_drag = {};
   w.initial.resize(4);
   w.initial[0].p = Vector3d(0, 0, 0);
+  auto ol = std::make_shared<OpenLoopSpec>();
+  w.controller = ol;
   for (int k = 0; k < 3; ++k) {
     const double a = 2 * 3.14159265358979 * k / 3;
     const Vector3d r_load(0.2 * std::cos(a), 0.2 * std::sin(a), -0.05);
@@ -268,11 +272,13 @@ MultibodySimModel three_lift(double duration, bool stabilized, bool manoeuvre = 
     u.params.mass = 2.0;
     u.params.drag = {};
     u.autopilot.mode = AutopilotMode::kIdealForce;
-    u.force = Vector3d(2.0 * std::cos(a) + 0.3, 2.0 * std::sin(a), -(2.0 + 1.0 / 3) * 9.81 - 0.2);
+    OpenLoopVehicle f;
+    f.force = Vector3d(2.0 * std::cos(a) + 0.3, 2.0 * std::sin(a), -(2.0 + 1.0 / 3) * 9.81 - 0.2);
     if (manoeuvre) {
-      u.force_amplitude = Vector3d(1.0 * std::sin(a), -1.0 * std::cos(a), 0.5);
-      u.force_frequency = 0.3 + 0.1 * k;
+      f.amplitude = Vector3d(1.0 * std::sin(a), -1.0 * std::cos(a), 0.5);
+      f.frequency = 0.3 + 0.1 * k;
     }
+    ol->vehicles.push_back(f);
     w.uavs.push_back(u);
   }
   w.initial[0].v = Vector3d(0.3, -0.2, 0.0);
@@ -285,7 +291,7 @@ double max_length_error(const MultibodySim& s) {
   double e = 0;
   for (std::size_t i = 0; i < s.model().mb.cables.size(); ++i)
     if (s.state().active[i])
-      e = std::max(e, std::abs(s.workspace().cable[i].length - s.model().mb.cables[i].length));
+      e = std::max(e, std::abs(s.plant().workspace().cable[i].length - s.model().mb.cables[i].length));
   return e;
 }
 
@@ -299,7 +305,7 @@ TEST(Multibody, CableLengthDrift) {
     MultibodySim s(three_lift(60.0, stab == 1, true), 1);
     while (!s.done()) {
       ASSERT_FALSE(s.step().has_value());
-      mb_kinematics(s.model().mb, const_cast<MbWorkspace&>(s.workspace()), s.state().x);
+      mb_kinematics(s.model().mb, const_cast<MbWorkspace&>(s.plant().workspace()), s.state().x);
       worst[stab] = std::max(worst[stab], max_length_error(s));
       for (std::size_t i = 0; i < 3; ++i) ASSERT_TRUE(s.state().active[i]) << "cable went slack";
     }
@@ -314,8 +320,9 @@ TEST(Multibody, PassiveEnergyDrift) {
   MultibodySim s(three_lift(60.0, true), 1);
   const auto energy = [&] {
     double e = mb_energy(s.model().mb, s.state().x);
-    for (const MbUav& u : s.model().uavs)
-      e -= u.force.dot(mb_position(s.model().mb, s.state().x, u.body));
+    const auto& ol = dynamic_cast<const OpenLoopSpec&>(*s.model().controller);
+    for (std::size_t k = 0; k < s.model().uavs.size(); ++k)
+      e -= ol.vehicles[k].force.dot(mb_position(s.model().mb, s.state().x, s.model().uavs[k].body));
     return e;
   };
   const double E0 = energy();
@@ -350,7 +357,7 @@ TEST(Multibody, SlackDropAndSnap) {
       const long before = s.state().snaps;
       ASSERT_FALSE(s.step().has_value());
       s.log_row(row.data());
-      ASSERT_GE(s.workspace().cable[0].tension, 0.0);
+      ASSERT_GE(s.plant().workspace().cable[0].tension, 0.0);
       if (!snapped && s.state().snaps == before) {
         // Free fall while slack.
         EXPECT_LT((mb_velocity(m, s.state().x, 1) - v_load - Vector3d(0, 0, 9.81e-3)).norm(), 1e-9);
@@ -365,7 +372,7 @@ TEST(Multibody, SlackDropAndSnap) {
         const double after_rate =
             u.dot(mb_velocity(m, s.state().x, 0) - mb_velocity(m, s.state().x, 1));
         EXPECT_NEAR(after_rate, -e * before_rate, 0.02 * std::abs(before_rate)) << "e = " << e;
-        EXPECT_NEAR(s.workspace().cable[0].length, 2.0, 1e-6);
+        EXPECT_NEAR(s.plant().workspace().cable[0].length, 2.0, 1e-6);
       }
     }
     EXPECT_TRUE(snapped);
@@ -427,10 +434,10 @@ TEST(Multibody, DegenerateConstraints) {
   b.log_row(rb.data());
   const MultibodyModel& m = a.model().mb;
   EXPECT_LT((mb_position(m, a.state().x, 1) - mb_position(m, b.state().x, 1)).norm(), 1e-9);
-  EXPECT_NEAR(b.workspace().cable[0].tension, b.workspace().cable[1].tension, 1e-9);
-  EXPECT_NEAR(b.workspace().cable[0].tension + b.workspace().cable[1].tension,
-              a.workspace().cable[0].tension, 1e-6);
-  EXPECT_GT(b.workspace().fallback_solves, 0);
+  EXPECT_NEAR(b.plant().workspace().cable[0].tension, b.plant().workspace().cable[1].tension, 1e-9);
+  EXPECT_NEAR(b.plant().workspace().cable[0].tension + b.plant().workspace().cable[1].tension,
+              a.plant().workspace().cable[0].tension, 1e-6);
+  EXPECT_GT(b.plant().workspace().fallback_solves, 0);
   // Directly below, at rest, hovering force: tension = m_L g, no acceleration.
   MultibodySimModel v = single_lift_mb(1e-3, 1.0, Vector3d(0, 0, -2.75 * 9.81));
   v.initial[0].p = Vector3d(0, 0, -10);
@@ -439,7 +446,7 @@ TEST(Multibody, DegenerateConstraints) {
   while (!s.done()) ASSERT_FALSE(s.step().has_value());
   std::vector<double> row(s.columns().size());
   s.log_row(row.data());
-  EXPECT_NEAR(s.workspace().cable[0].tension, 0.25 * 9.81, 1e-9);
+  EXPECT_NEAR(s.plant().workspace().cable[0].tension, 0.25 * 9.81, 1e-9);
   EXPECT_LT((mb_position(s.model().mb, s.state().x, 1) - Vector3d(0, 0, -5.8)).norm(), 1e-9);
 }
 

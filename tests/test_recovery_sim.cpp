@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "slung/control/net_recovery_controller.hpp"
 #include "slung/io/run.hpp"
 #include "slung/io/sweep.hpp"
 #include "slung/scenario/scenario.hpp"
@@ -101,7 +102,7 @@ TEST(RecoverySim, TheFixedWingHangsInTheNetAfterTheCatch) {
                  mb_position(m, sim.state().x, sim.model().net);
   EXPECT_LT(d.norm(), 3.0);
   // At rest the spring carries the fixed-wing's weight.
-  EXPECT_NEAR(sim.catch_force(sim.state().x).z(), -sim.model().fw_mass * m.g, 3.0);
+  EXPECT_NEAR(sim.plant().catch_force(sim.state().x).z(), -sim.model().fw_mass * m.g, 3.0);
 }
 
 TEST(Ch8Runs, GustMissThenCatchOnTheNextPass) {
@@ -136,16 +137,17 @@ TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
         Case{"ch8_fault_link", AbortReason::kLink}, Case{"ch8_fault_rtk", AbortReason::kRtk}}) {
     const Ran r = run(c.name);
     const RecoverySimModel& m = r.sc.recovery;
+    const FailsafeParams& fsp = dynamic_cast<const NetRecoverySpec&>(*m.controller).params.failsafe;
     EXPECT_EQ(r.res.abort_reason, abort_reason_name(c.reason)) << c.name;
     // Threshold + the sensing delay of the condition + one control period.
     const double dtc = m.rates.control_period;
     double bound = dtc;
     if (c.reason == AbortReason::kOverweight)
-      bound += m.failsafe.weight_time + m.rates.sensor_period;
+      bound += fsp.weight_time + m.rates.sensor_period;
     if (c.reason == AbortReason::kLink)
-      bound += m.failsafe.link_timeout + m.network.links[0].latency;
+      bound += fsp.link_timeout + m.network.links[0].latency;
     if (c.reason == AbortReason::kRtk)
-      bound += m.failsafe.rtk_timeout + m.uav_gnss[0].latency + m.uav_gnss[0].period;
+      bound += fsp.rtk_timeout + m.uav_gnss[0].latency + m.uav_gnss[0].period;
     const double lat = r.metric("abort_latency_s");
     EXPECT_GE(lat, 0.0) << c.name;
     EXPECT_LE(lat, bound + 1e-9) << c.name;

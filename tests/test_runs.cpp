@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "slung/control/controllers.hpp"
 #include "slung/io/run.hpp"
 
 using namespace slung;
@@ -297,9 +298,13 @@ TEST(PlatformRuns, PerfectAgentsSeeTheTruth) {
       ASSERT_FALSE(sim.step().has_value());
       if (!control) continue;
       for (std::size_t u = 0; u < nu; ++u) {
-        worst = std::max(worst, (sim.state().agents[u].measurement().p - p[u]).norm());
-        for (std::size_t j = 0; j < nu; ++j)
-          if (j != u) worst = std::max(worst, (sim.state().heard_p[u * nu + j] - p[j]).norm());
+        const Agent& a = sim.agent(static_cast<int>(u));
+        worst = std::max(worst, (a.measurement().p - p[u]).norm());
+        // What the formation controller heard from the others over the instant radio.
+        if (const auto* pc = dynamic_cast<const PassivityController*>(&a.controller()))
+          for (std::size_t j = 0; j < nu; ++j)
+            if (j != u)
+              worst = std::max(worst, (pc->heard_p(static_cast<int>(j)) - p[j]).norm());
       }
     }
     EXPECT_EQ(worst, 0.0) << name;

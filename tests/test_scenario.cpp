@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "slung/control/controllers.hpp"
 #include "slung/scenario/scenario.hpp"
 
 using namespace slung::scenario;
@@ -129,7 +130,9 @@ TEST(Scenario, OverridesApplyAndAreReportedAsSuch) {
   const std::string f = write("case.yaml", kBase);
   const Scenario s = load_scenario(f, {"uav.mass=2.2", "controller.model.load_mass=0.325"});
   EXPECT_DOUBLE_EQ(s.single_lift.plant.m_c, 2.2);
-  EXPECT_DOUBLE_EQ(s.single_lift.ch3.backstepping.model.m_L, 0.325);
+  EXPECT_DOUBLE_EQ(
+      dynamic_cast<const slung::BacksteppingSpec&>(*s.single_lift.controller).params.backstepping.model.m_L,
+      0.325);
   EXPECT_DOUBLE_EQ(s.single_lift.plant.m_L, 0.25);
   EXPECT_EQ(error_of(kBase, {"uav.mass=-1"}),
             file() + ": --set uav.mass: key 'uav.mass': must be > 0 (got -1)");

@@ -55,6 +55,15 @@ class OpenLoopController final : public Controller {
 
 }  // namespace
 
+std::shared_ptr<OpenLoopSpec> constant_force(const Vec3& F, double yaw) {
+  auto s = std::make_shared<OpenLoopSpec>();
+  s->vehicles = {OpenLoopVehicle{F, Vec3::Zero(), 0.0}};
+  s->sinusoid = false;
+  s->hold_yaw = false;
+  s->yaw = yaw;
+  return s;
+}
+
 std::unique_ptr<Controller> OpenLoopSpec::make(const VehicleContext& ctx) const {
   return std::make_unique<OpenLoopController>(ctx, *this);
 }

@@ -4,7 +4,24 @@
 #include <cmath>
 #include <limits>
 
+#include "slung/sim/scheduler.hpp"
+
 namespace slung {
+
+void net_recovery_plan(NetRecoveryParams& p, const VirtualRunway& runway, const ImpactGate& gate,
+                       const Vec3& uav1_p0, const Vec3& uav2_p0, const Vec3& net_p0,
+                       double net_mass, double dt, double control_period) {
+  const long coord_every = std::max(1L, steps_of(p.coordinator_period, dt));
+  p.coordinator_every = std::max(1L, coord_every / steps_of(control_period, dt));
+  p.coordinator_dt = static_cast<double>(coord_every) * dt;
+  p.runway = runway;
+  p.gate = gate;
+  // p_offset of Section 8.3.3: from the multirotors' centroid down to the net centre.
+  const Vec3 c0 = 0.5 * (uav1_p0 + uav2_p0);
+  p.net_offset = net_p0 - c0;
+  p.net_p0 = net_p0;
+  p.net_share = 0.5 * net_mass;
+}
 
 // ---------------------------------------------------------------------------------------------
 // The coordinator (Section 8.3): supervisor wiring, cross-track generator, along-track profile.

@@ -31,6 +31,11 @@ std::shared_ptr<const ControllerSpec> read_open_loop(Section& c, const Controlle
     spec->sinusoid = false;
     spec->hold_yaw = false;
     spec->yaw = m.initial.yaw;
+    // A backstepping scenario switched to open loop (--set controller.type=none) keeps its
+    // backstepping keys, unused.
+    for (const char* k : {"yaw_deg", "model", "gains", "reference", "trajectory", "shaper",
+                          "delayed_feedback", "sigmoid"})
+      c.allow(k);
   } else {
     spec->vehicles = w.scripted;
   }
@@ -45,6 +50,7 @@ std::shared_ptr<const ControllerSpec> read_backstepping(Section& c, const Contro
   const SingleLiftModel& m = *w.single_lift;
   auto spec = std::make_shared<BacksteppingSpec>();
   Ch3ControllerParams& p = spec->params;
+  c.allow("open_loop_force");  // the open-loop force of type none, unused
   p.yaw = c.number("yaw_deg", 0.0) * kDeg;
   // The controller's own model; defaults to the truth.
   Section mod = c.child("model");

@@ -308,15 +308,9 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
     co.fail("period", fmt::format("must be a whole multiple of controller.period = {} s (got {})",
                                   w.rates.control_period, team.coordinator_period));
   // The team's controller: the coordinator's timing, the planned start of the net.
-  const long coord_every = std::max(1L, steps_of(team.coordinator_period, dt));
-  team.coordinator_every = coord_every / steps_of(w.rates.control_period, dt);
-  team.coordinator_dt = static_cast<double>(coord_every) * dt;
-  team.runway = w.runway;
-  team.gate = w.gate;
-  const Eigen::Vector3d c0 = 0.5 * (w.initial[0].p + w.initial[1].p);
-  team.net_offset = w.initial[2].p - c0;
-  team.net_p0 = w.initial[2].p;
-  team.net_share = 0.5 * w.mb.bodies[static_cast<std::size_t>(w.net)].mass;
+  net_recovery_plan(team, w.runway, w.gate, w.initial[0].p, w.initial[1].p, w.initial[2].p,
+                    w.mb.bodies[static_cast<std::size_t>(w.net)].mass, dt,
+                    w.rates.control_period);
   ControllerWorld cw;
   cw.family = "recovery";
   cw.vehicles = 2;

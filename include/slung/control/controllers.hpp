@@ -39,6 +39,9 @@ struct OpenLoopSpec final : ControllerSpec {
   std::unique_ptr<Controller> make(const VehicleContext& ctx) const override;
 };
 
+// The same constant force F (N, {n}) for every vehicle at heading yaw (rad).
+std::shared_ptr<OpenLoopSpec> constant_force(const Vec3& F, double yaw = 0.0);
+
 struct BacksteppingSpec final : ControllerSpec {
   Ch3ControllerParams params;
   const char* type() const override { return "backstepping"; }

@@ -56,6 +56,13 @@ struct NetRecoveryParams {
   int fw_node = 0;  // the fixed-wing's radio node
 };
 
+// The rest of the team's configuration from the mission plan: the runway and impact gate, the
+// coordinator's timing on the physics step dt and control period, and the planned start of the
+// multirotors and the net (p_offset, the net's share of weight each multirotor holds).
+void net_recovery_plan(NetRecoveryParams& p, const VirtualRunway& runway, const ImpactGate& gate,
+                       const Vec3& uav1_p0, const Vec3& uav2_p0, const Vec3& net_p0,
+                       double net_mass, double dt, double control_period);
+
 // The coordinator's state (on vehicle 0).
 struct CoordinatorState {
   SupervisorState sup;

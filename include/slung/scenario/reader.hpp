@@ -54,6 +54,8 @@ class Section {
   // A list of lists of whole numbers in [lo, hi], e.g. an adjacency list [[2, 3], [1], [1]].
   std::vector<std::vector<long>> integer_lists(const std::string& key, long lo, long hi);
   bool has(const std::string& key) const;
+  // Accepts a key without reading it (it is neither checked nor copied to the resolved tree).
+  void allow(const std::string& key) { known_.insert(key); }
 
   // Nested mapping (absent -> empty section filled with defaults) and list of mappings.
   Section child(const std::string& key);
