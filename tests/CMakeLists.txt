@@ -5,7 +5,8 @@ set(SLUNG_CHECK_RUN "${CMAKE_SOURCE_DIR}/../shared/tools/check-run" CACHE FILEPA
     "The run-folder contract checker (shared/tools/check-run)")
 
 file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
-list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp)
+list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_controller_contract.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
 target_link_libraries(slung_tests PRIVATE slung_io GTest::gtest_main slung_warnings)
 target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
@@ -17,6 +18,13 @@ target_link_libraries(slung_alloc_test PRIVATE slung_core GTest::gtest_main slun
 # GCC cannot see that the replaced operator new and delete pair malloc with free.
 target_compile_options(slung_alloc_test PRIVATE -Wno-mismatched-new-delete)
 gtest_discover_tests(slung_alloc_test DISCOVERY_TIMEOUT 60)
+
+# Every registered controller through the contract (slung/io/contract.hpp); counts allocations
+# like slung_alloc_test.
+add_executable(slung_contract_test test_controller_contract.cpp)
+target_link_libraries(slung_contract_test PRIVATE slung_io GTest::gtest_main slung_warnings)
+target_compile_options(slung_contract_test PRIVATE -Wno-mismatched-new-delete)
+gtest_discover_tests(slung_contract_test DISCOVERY_TIMEOUT 60)
 
 # The command line end to end: every bundled scenario through check-run --newton, determinism,
 # bad input.

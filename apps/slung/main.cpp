@@ -16,18 +16,7 @@ using slung::scenario::ScenarioError;
 
 namespace {
 
-// A scenario argument is a file path or the name of a bundled scenario.
-std::string resolve_scenario(const std::string& arg) {
-  if (fs::exists(arg)) return arg;
-  const fs::path bundled = fs::path(slung::io::bundled_scenario_dir()) / (arg + ".yaml");
-  if (fs::exists(bundled)) return bundled.string();
-  const fs::path named = fs::path(slung::io::bundled_scenario_dir()) / arg;
-  if (fs::exists(named)) return named.string();
-  throw ScenarioError(
-      fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
-                  "see 'slung list')",
-                  arg));
-}
+using slung::io::resolve_scenario;
 
 double duration_of(const slung::scenario::Scenario& sc) {
   if (sc.family == "recovery") return sc.recovery.rates.duration;

@@ -91,11 +91,55 @@ static void nav_metrics(const Series& s, std::size_t n_uav, Metrics& out) {
   out["nav_error_max_m"] = worst;
 }
 
+namespace {
+
+// Any single-lift controller: tracking of its logged reference ref.p (when it logs one), and the
+// load's swing over the run and over its last 10 s.
+Metrics generic_single_lift_metrics(const Series& s) {
+  Metrics m;
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  const double t_end = t.back();
+  const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
+  if (s.has("ref.p.x")) {
+    const Col3 p(s, "uav1.p"), ref(s, "ref.p");
+    std::vector<double> e, e_last;
+    double e_max = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = p.dist(i, ref, i);
+      e.push_back(d);
+      e_max = std::max(e_max, d);
+      if (t[i] >= t_end - 10.0) e_last.push_back(d);
+    }
+    m["tracking_error_rms_m"] = rms_of(e);
+    m["tracking_error_max_m"] = e_max;
+    m["hover_error_rms_last10s_m"] = rms_of(e_last);
+  }
+  double amax = 0, mph = 0, mth = 0, cnt = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    amax = std::max(amax, std::hypot(phi[i], theta[i]));
+    if (t[i] >= t_end - 10.0) mph += phi[i], mth += theta[i], cnt += 1;
+  }
+  mph /= std::max(cnt, 1.0);
+  mth /= std::max(cnt, 1.0);
+  double amp = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (t[i] >= t_end - 10.0) amp = std::max(amp, std::hypot(phi[i] - mph, theta[i] - mth));
+  m["load_angle_max_rad"] = amax;
+  m["residual_swing_amplitude_rad"] = amp;
+  m["residual_swing_window_s"] = std::min(10.0, t_end);
+  return m;
+}
+
+}  // namespace
+
 Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   Metrics m;
   const auto& t = s["t"];
   const std::size_t n = t.size();
   if (n == 0) return m;
+  // The Chapter 3 metrics need the backstepping controller's reference signals.
+  if (!s.has("ref.raw.p.x")) return generic_single_lift_metrics(s);
   const double t_end = t.back();
   const Col3 p(s, "uav1.p"), ref(s, "ref.p"), raw(s, "ref.raw.p"), raw_v(s, "ref.raw.v"),
       raw_a(s, "ref.raw.a"), raw_j(s, "ref.raw.j"), shaped(s, "ref.shaped.p"), acc(s, "uav1.a");

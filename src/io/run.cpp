@@ -24,6 +24,18 @@ std::string bundled_scenario_dir() {
   return SLUNG_SCENARIO_DIR;
 }
 
+std::string resolve_scenario(const std::string& arg) {
+  if (fs::exists(arg)) return arg;
+  const fs::path bundled = fs::path(bundled_scenario_dir()) / (arg + ".yaml");
+  if (fs::exists(bundled)) return bundled.string();
+  const fs::path named = fs::path(bundled_scenario_dir()) / arg;
+  if (fs::exists(named)) return named.string();
+  throw scenario::ScenarioError(
+      fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
+                  "see 'slung list')",
+                  arg));
+}
+
 namespace {
 
 // A file written under a temporary name and renamed into place by commit().

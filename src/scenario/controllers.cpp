@@ -332,24 +332,26 @@ std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl,
 }
 
 std::vector<ControllerType> builtin_types() {
-  return {
-      {"none", {"single_lift", "multibody"}, "no feedback: a scripted force", read_open_loop},
-      {"backstepping",
-       {"single_lift"},
-       "Ch. 3 backstepping with swing damping (Figure 3.16)",
-       read_backstepping},
-      {"cancel_constraint",
-       {"multibody"},
-       "Ch. 4 Section 4.4.3: cancel the measured cable force",
-       read_cancel_constraint},
-      {"kinematic", {"multibody"}, "Ch. 5 distributed kinematic control", read_kinematic},
-      {"path_following", {"multibody"}, "Ch. 6 coordinated path following", read_path_following},
-      {"passivity",
-       {"multibody"},
-       "Ch. 7 passivity-based formation control (Designs 1, 2)",
-       read_passivity},
-      net_recovery_controller_type(),
-  };
+  // Contract cases: each controller in its own thesis case (the first 10 s of it).
+  const auto in = [](const char* scenario) { return std::vector<ContractCase>{{scenario, {}}}; };
+  ControllerType none{"none", {"single_lift", "multibody"}, "no feedback: a scripted force",
+                      read_open_loop, {}};
+  ControllerType bs{"backstepping", {"single_lift"},
+                    "Ch. 3 backstepping with swing damping (Figure 3.16)", read_backstepping,
+                    in("ch3_step_damped")};
+  ControllerType cc{"cancel_constraint", {"multibody"},
+                    "Ch. 4 Section 4.4.3: cancel the measured cable force", read_cancel_constraint,
+                    in("ch4_three_offset")};
+  ControllerType kin{"kinematic", {"multibody"}, "Ch. 5 distributed kinematic control",
+                     read_kinematic, in("ch5_formation")};
+  ControllerType pf{"path_following", {"multibody"}, "Ch. 6 coordinated path following",
+                    read_path_following, in("ch6_circle")};
+  ControllerType pa{"passivity", {"multibody"},
+                    "Ch. 7 passivity-based formation control (Designs 1, 2)", read_passivity,
+                    {{"ch7_design1", {}}, {"ch7_design2_rtk_fused", {}}}};
+  ControllerType nr = net_recovery_controller_type();
+  nr.contract = in("ch8_recovery");
+  return {none, bs, cc, kin, pf, pa, nr};
 }
 
 struct Registry {

@@ -329,7 +329,8 @@ ControllerType net_recovery_controller_type() {
             auto spec = std::make_shared<NetRecoverySpec>();
             spec->params = *w.recovery_team;
             return spec;
-          }};
+          },
+          {}};
 }
 
 }  // namespace slung::scenario

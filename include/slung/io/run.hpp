@@ -28,6 +28,10 @@ struct RunResult {
 // Simulates s; writes the folder; returns ok = false when the run failed (summary says why).
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
 
+// A scenario argument: a file path, or the name of a bundled scenario (with or without .yaml).
+// Throws scenario::ScenarioError when it is neither.
+std::string resolve_scenario(const std::string& arg);
+
 // Directory of the bundled scenarios (SLUNG_SCENARIOS overrides the compiled-in path).
 std::string bundled_scenario_dir();
 

@@ -45,11 +45,20 @@ struct ControllerWorld {
 using ControllerReader =
     std::function<std::shared_ptr<const ControllerSpec>(Section& ctl, const ControllerWorld& w)>;
 
+// A case of the controller contract test (tests/test_controller_contract.cpp): a scenario (a
+// bundled name or a path) and --set overrides that select and configure the controller.
+struct ContractCase {
+  std::string scenario;
+  std::vector<std::string> set;
+};
+
 struct ControllerType {
   std::string name;                   // the controller.type value
   std::vector<std::string> families;  // the worlds it is made for
   std::string summary;                // one line for `slung controllers`
   ControllerReader read;
+  // Where the contract test flies it (empty: the family's hover case with controller.type set).
+  std::vector<ContractCase> contract;
 };
 
 // Adds a type. Throws std::invalid_argument when the name is already taken in one of its

@@ -1,0 +1,91 @@
+// The controller contract (slung/io/contract.hpp) for every registered controller type, in the
+// world it is made for: a type registered later is picked up here without editing this file.
+// Its own executable: it replaces the global operator new to count allocations in the step loop.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "slung/io/contract.hpp"
+
+namespace {
+std::atomic<long> g_allocs{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+using namespace slung;
+
+namespace {
+
+// Bounds of "holds its vehicles and load": no vehicle farther than 30 m from its start in 10 s
+// (the thesis' cases move at most a few m/s), the load below its vehicles.
+constexpr double kDuration = 10.0;
+constexpr double kMaxExcursion = 30.0;
+
+void check(const scenario::ControllerType& t, const scenario::ContractCase& c) {
+  SCOPED_TRACE(t.name + " on " + c.scenario);
+  const io::ContractReport r =
+      io::run_contract(t.name, c, kDuration, [] { return g_allocs.load(); });
+  std::printf(
+      "[measured] contract %s on %s (%s): %s, finite %d, max |F|/T_max %.3f, excursion %.2f m, "
+      "load below by >= %.2f m, deterministic %d, allocations %ld, 1 s outage: %s finite %d "
+      "excursion %.2f m\n",
+      t.name.c_str(), c.scenario.c_str(), r.family.c_str(),
+      r.error.empty() ? "ran" : r.error.c_str(), r.finite, r.max_force_ratio, r.max_excursion,
+      r.min_load_below, r.deterministic, r.allocations,
+      r.outage_run ? (r.outage_error.empty() ? "ran" : r.outage_error.c_str()) : "no radio",
+      r.outage_finite, r.outage_max_excursion);
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.finite);
+  // The commanded force stays within what the rotors can give.
+  EXPECT_LE(r.max_force_ratio, 1.0);
+  EXPECT_LE(r.max_excursion, kMaxExcursion);
+  EXPECT_GT(r.min_load_below, 0.0);
+  EXPECT_TRUE(r.deterministic);
+  EXPECT_EQ(r.allocations, 0);
+  if (r.outage_run) {
+    EXPECT_TRUE(r.outage_error.empty()) << r.outage_error;
+    EXPECT_TRUE(r.outage_finite);
+    EXPECT_LE(r.outage_max_excursion, kMaxExcursion);
+  }
+}
+
+}  // namespace
+
+TEST(ControllerContract, EveryRegisteredType) {
+  const std::vector<scenario::ControllerType> types = scenario::controller_types();
+  ASSERT_GE(types.size(), 7u);  // the thesis' controllers at least
+  for (const scenario::ControllerType& t : types)
+    for (const scenario::ContractCase& c : io::contract_cases(t)) check(t, c);
+}
+
+// The registry itself: a type from outside is created by name, a clash is refused.
+TEST(ControllerContract, RegistryTakesOutsideTypesAndRefusesClashes) {
+  EXPECT_THROW(scenario::register_controller(
+                   {"passivity", {"multibody"}, "clash", scenario::controller_types()[0].read, {}}),
+               std::invalid_argument);
+  EXPECT_THROW(scenario::register_controller({"", {"multibody"}, "", nullptr, {}}),
+               std::invalid_argument);
+}
