@@ -40,6 +40,14 @@ msg=$("$SLUNG" run "$TMP/bad.yaml" --out "$TMP/bad_out" 2>&1); code=$?
 "$SLUNG" run ch3_step --set uav.mas=2 --out "$TMP/bad_out2" > /dev/null 2>&1; code=$?
 [ $code -eq 2 ] || bad "unknown --set key exited $code"
 [ ! -e "$TMP/bad_out2" ] || bad "unknown --set key created the output folder"
+# An unknown controller.type: exit 2, one FILE: key line listing the registered types.
+msg=$("$SLUNG" run ch3_step --set controller.type=pid --out "$TMP/bad_out3" 2>&1); code=$?
+[ $code -eq 2 ] || bad "unknown controller.type exited $code"
+case "$msg" in
+  *"key 'controller.type': unknown controller 'pid' for a single_lift scenario (registered: none, backstepping)"*) ;;
+  *) bad "unknown controller.type message: $msg" ;;
+esac
+[ ! -e "$TMP/bad_out3" ] || bad "unknown controller.type created the output folder"
 "$SLUNG" run "$TMP/missing.yaml" > /dev/null 2>&1; [ $? -eq 2 ] || bad "missing file should exit 2"
 "$SLUNG" run > /dev/null 2>&1; [ $? -eq 2 ] || bad "missing argument should exit 2"
 

@@ -303,3 +303,29 @@ TEST(Scenario, PerVehicleSensorsRefineTheScenarioWide) {
     }
   }
 }
+
+// controller.type goes through the registry: an unknown name is a FILE:LINE: key error that
+// lists the types registered for the scenario's family; so is a missing required parameter.
+TEST(Scenario, UnknownControllerTypeListsTheRegisteredOnes) {
+  EXPECT_EQ(error_of(replace(kBase, "  period: 0.01\n", "  type: pid\n  period: 0.01\n")),
+            file() + ":11: key 'controller.type': unknown controller 'pid' for a single_lift " +
+                "scenario (registered: none, backstepping)");
+  EXPECT_EQ(error_of(kBase, {"controller.type=passivity"}),
+            file() + ": --set controller.type: key 'controller.type': unknown controller " +
+                "'passivity' for a single_lift scenario (registered: none, backstepping)");
+}
+
+TEST(Scenario, ControllerMissingItsRequiredParameters) {
+  const std::string no_waypoints =
+      replace(kBase, "  trajectory:\n    waypoints:\n      - {p: [1, 0, -10]}\n",
+              "  trajectory: {type: waypoints}\n");
+  EXPECT_EQ(error_of(no_waypoints),
+            file() + ":12: key 'controller.trajectory.waypoints': is required for trajectory " +
+                "type 'waypoints' (a list of {p: [x, y, z]})");
+}
+
+TEST(Scenario, ControllerKeysOfAnotherTypeAreRejected) {
+  // Passivity gains under the backstepping controller: unknown, with the nearest valid key.
+  const std::string e = error_of(replace(kBase, "  period: 0.01\n", "  period: 0.01\n  design: 2\n"));
+  EXPECT_NE(e.find(file() + ":12: key 'controller.design'"), std::string::npos) << e;
+}
