@@ -9,7 +9,8 @@ list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/test_controller_contract.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
 target_link_libraries(slung_tests PRIVATE slung_io GTest::gtest_main slung_warnings)
-target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
+target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp"
+                           SLUNG_GOLDEN_LOGS="${CMAKE_CURRENT_SOURCE_DIR}/golden/log_columns.tsv")
 gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
 
 # Its own executable: it replaces the global operator new to count allocations.
