@@ -64,6 +64,9 @@ grep -q '"status": "failed"' "$TMP/failed/summary.json" || bad "failed run summa
 lines=$("$SLUNG" list | grep -c '^ch3_')
 [ "$lines" -ge 4 ] || bad "list shows $lines ch3 scenarios"
 "$SLUNG" run --help > /dev/null || bad "run --help"
+for t in none backstepping cancel_constraint kinematic path_following passivity net_recovery; do
+  "$SLUNG" controllers | grep -q "^$t " || bad "controllers does not list $t"
+done
 "$SLUNG" --help > /dev/null || bad "--help"
 
 if [ $fail -eq 0 ]; then echo "cli_end_to_end: $n scenarios checked, all ok"; fi

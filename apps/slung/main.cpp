@@ -9,6 +9,7 @@
 #include "slung/io/run.hpp"
 #include "slung/io/sweep.hpp"
 #include "slung/report/report.hpp"
+#include "slung/scenario/controllers.hpp"
 #include "slung/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -108,6 +109,8 @@ int main(int argc, char** argv) {
   val->add_option("--set", sets, "Override a scenario key (repeatable)");
 
   app.add_subcommand("list", "List the bundled scenarios with a one-line description");
+  CLI::App* ctls = app.add_subcommand(
+      "controllers", "List the registered controller types (controller.type) and their worlds");
 
   slung::io::SweepOptions sweep_opt;
   std::string sweep_out;
@@ -146,6 +149,14 @@ int main(int argc, char** argv) {
     if (swp->parsed()) {
       sweep_opt.out_dir = sweep_out;
       return cmd_sweep(file, sets, sweep_opt);
+    }
+    if (ctls->parsed()) {
+      for (const slung::scenario::ControllerType& t : slung::scenario::controller_types()) {
+        std::string fam;
+        for (const std::string& f : t.families) fam += (fam.empty() ? "" : ", ") + f;
+        fmt::print("{:<18} {:<24} {}\n", t.name, fam, t.summary);
+      }
+      return 0;
     }
     if (val->parsed()) {
       const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
