@@ -1,5 +1,5 @@
 add_executable(slung_bench slung_bench.cpp)
-# slung_io for the bundled scenarios (SLUNG_SCENARIO_DIR) and their reader.
+# slung_io for the bundled scenarios (build/share/slung, slung/io/data_dir.hpp) and their reader.
 target_link_libraries(slung_bench PRIVATE slung_io benchmark::benchmark slung_warnings)
 set_target_properties(slung_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Optional, benchmark-only: Debian's libmujoco-dev steps the same systems for comparison.

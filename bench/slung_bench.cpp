@@ -13,6 +13,7 @@
 
 #include <memory>
 
+#include "slung/io/data_dir.hpp"
 #include "slung/scenario/scenario.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/recovery_sim.hpp"
@@ -170,7 +171,8 @@ void run_scenario(benchmark::State& st, const Model& m, std::uint64_t seed) {
   st.SetItemsProcessed(steps);
 }
 slung::scenario::Scenario bundled(const char* name) {
-  return slung::scenario::load_scenario(std::string(SLUNG_SCENARIO_DIR) + "/" + name + ".yaml", {});
+  return slung::scenario::load_scenario(slung::io::bundled_scenario_dir() + "/" + name + ".yaml",
+                                        {});
 }
 // Ch. 6: three multirotors, coordinated path following (AD path generator), RK4 at 100 Hz.
 void ch6_circle(benchmark::State& st) {

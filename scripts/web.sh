@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Builds the report viewer: web/ (three.js + uPlot, from the npm lock file) bundled into one
-# self-contained file, web/dist/report-template.html, which `slung report` fills with run data.
-# Installs what is missing first: Debian's nodejs, npm and chromium (the browser test's
-# headless browser), then web/node_modules. A quick no-op when everything is up to date.
+# Sets up the report viewer's tools: Debian's nodejs and npm (the CMake build needs them to
+# bundle web/ into build/share/slung/report-template.html, which `slung report` fills with run
+# data), chromium (the browser test's headless browser), then web/node_modules (three.js, uPlot,
+# esbuild, playwright-core, from the npm lock file). A quick no-op when everything is up to
+# date. The bundle itself is made by the build (web/build.mjs --out ..., cmake/build_viewer.cmake);
+# `node web/build.mjs` alone writes web/dist/report-template.html.
 set -euo pipefail
 cd "$(dirname "$0")/../web"
 
@@ -29,12 +31,4 @@ elif [ ! -f node_modules/.package-lock.json ] ||
   echo "web: npm ci"
   npm ci "${npm_flags[@]}"
 fi
-
-out=dist/report-template.html
-newer=""
-[ -f "$out" ] && newer="$(find src build.mjs package-lock.json -newer "$out" -print -quit)"
-if [ -f "$out" ] && [ -z "$newer" ]; then
-  echo "web: $out is up to date"
-else
-  node build.mjs
-fi
+echo "web: node, npm, chromium and web/node_modules are present"

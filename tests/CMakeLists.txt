@@ -7,8 +7,11 @@ set(SLUNG_CHECK_RUN "${CMAKE_SOURCE_DIR}/../shared/tools/check-run" CACHE FILEPA
 file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
 list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
-target_link_libraries(slung_tests PRIVATE slung_io GTest::gtest_main slung_warnings)
-target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
+target_link_libraries(slung_tests PRIVATE slung_io slung_report GTest::gtest_main slung_warnings)
+# The tests may read the source tree (test_scenario.cpp reads scenarios/ there); the bundled
+# scenarios through io::bundled_scenario_dir() are the build tree's copies (build/share/slung).
+target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp"
+                                               SLUNG_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
 
 # Its own executable: it replaces the global operator new to count allocations.
@@ -27,12 +30,8 @@ set_tests_properties(cli_end_to_end PROPERTIES SKIP_RETURN_CODE 77)
 
 # The offline HTML report in headless Chromium: generates reports from real runs, checks the 3D
 # view, the plots, scrubbing and a two-run overlay (tests/browser; needs scripts/web.sh).
-find_program(SLUNG_NODE node)
-if(SLUNG_NODE)
-  add_test(NAME report_browser
-           COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
-                   $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
-  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
-else()
-  message(STATUS "node not found: the report_browser test is not registered (scripts/web.sh)")
-endif()
+# It uses the template the build made beside the binary (build/share/slung).
+add_test(NAME report_browser
+         COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
+                 $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -1,5 +1,9 @@
-// Bundles the viewer into one self-contained HTML file: dist/report-template.html.
+// Bundles the viewer into one self-contained HTML file: OUT, by default dist/report-template.html.
 // The report writer replaces the data placeholder with the runs' JSON.
+//
+//   node build.mjs [--out OUT]
+//
+// The CMake build runs it with --out BUILD/share/slung/report-template.html.
 import * as esbuild from 'esbuild';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -7,6 +11,17 @@ import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const PLACEHOLDER = '/*__SLUNG_DATA__*/null';
+
+const args = process.argv.slice(2);
+let out = path.join(here, 'dist/report-template.html');
+for (let i = 0; i < args.length; i++) {
+  if (args[i] === '--out' && i + 1 < args.length) out = path.resolve(args[++i]);
+  else if (args[i].startsWith('--out=')) out = path.resolve(args[i].slice('--out='.length));
+  else {
+    console.error(`usage: node build.mjs [--out FILE] (unexpected argument '${args[i]}')`);
+    process.exit(2);
+  }
+}
 
 const result = await esbuild.build({
   entryPoints: [path.join(here, 'src/main.js')],
@@ -34,8 +49,7 @@ const count = html.split(PLACEHOLDER).length - 1;
 if (count !== 1) throw new Error(`expected the data placeholder once, found it ${count} times`);
 if (/<script[^>]+src=|<link[^>]+href=/i.test(html)) throw new Error('template loads a resource');
 
-fs.mkdirSync(path.join(here, 'dist'), { recursive: true });
-const out = path.join(here, 'dist/report-template.html');
+fs.mkdirSync(path.dirname(out), { recursive: true });
 fs.writeFileSync(`${out}.tmp`, html);
 fs.renameSync(`${out}.tmp`, out);
 const kib = (html.length / 1024).toFixed(0);

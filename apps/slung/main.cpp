@@ -19,9 +19,15 @@ namespace {
 // A scenario argument is a file path or the name of a bundled scenario.
 std::string resolve_scenario(const std::string& arg) {
   if (fs::exists(arg)) return arg;
-  const fs::path bundled = fs::path(slung::io::bundled_scenario_dir()) / (arg + ".yaml");
+  const std::string dir = slung::io::bundled_scenario_dir();
+  if (dir.empty())
+    throw ScenarioError(fmt::format(
+        "{}: no such scenario file (and no bundled scenarios: no data folder share/slung in {}; "
+        "set SLUNG_SCENARIOS)",
+        arg, slung::io::data_dir_candidates_text()));
+  const fs::path bundled = fs::path(dir) / (arg + ".yaml");
   if (fs::exists(bundled)) return bundled.string();
-  const fs::path named = fs::path(slung::io::bundled_scenario_dir()) / arg;
+  const fs::path named = fs::path(dir) / arg;
   if (fs::exists(named)) return named.string();
   throw ScenarioError(
       fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
@@ -79,8 +85,16 @@ int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
 }
 
 int cmd_list() {
+  const std::string dir = slung::io::bundled_scenario_dir();
+  if (dir.empty() || !fs::is_directory(dir)) {
+    fmt::print(stderr, "slung: list: no bundled scenario folder ({}; set SLUNG_SCENARIOS)\n",
+               dir.empty()
+                   ? "no data folder share/slung in " + slung::io::data_dir_candidates_text()
+                   : dir + " is not a folder");
+    return 2;
+  }
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(slung::io::bundled_scenario_dir()))
+  for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) {

@@ -17,11 +17,6 @@ namespace slung::io {
 
 namespace fs = std::filesystem;
 
-std::string bundled_scenario_dir() {
-  if (const char* e = std::getenv("SLUNG_SCENARIOS")) return e;
-  return SLUNG_SCENARIO_DIR;
-}
-
 namespace {
 
 // A file written under a temporary name and renamed into place by commit().

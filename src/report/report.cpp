@@ -183,12 +183,7 @@ std::string utc_now() {
 }  // namespace
 
 std::string template_path() {
-  if (const char* env = std::getenv("SLUNG_REPORT_TEMPLATE"); env && *env) return env;
-#ifdef SLUNG_REPORT_TEMPLATE
-  return SLUNG_REPORT_TEMPLATE;
-#else
-  return {};
-#endif
+  return io::report_template_path();
 }
 
 int write_report(const std::vector<std::string>& run_dirs, const std::string& out_file,
@@ -197,16 +192,21 @@ int write_report(const std::vector<std::string>& run_dirs, const std::string& ou
   try {
     if (run_dirs.empty()) throw InputError("no run folders given");
     const std::string tpl = template_path();
-    if (tpl.empty()) throw InputError("no report template configured (set SLUNG_REPORT_TEMPLATE)");
+    if (tpl.empty())
+      throw InputError(
+          fmt::format("no report template: no data folder share/slung found (looked in {}); set "
+                      "SLUNG_REPORT_TEMPLATE",
+                      io::data_dir_candidates_text()));
     if (!fs::is_regular_file(tpl))
       throw InputError(
-          fmt::format("report template {} not found: build it with scripts/web.sh (or point "
-                      "SLUNG_REPORT_TEMPLATE at one)",
+          fmt::format("report template {} not found (the CMake build writes "
+                      "share/slung/report-template.html beside build/slung, and installs it "
+                      "to PREFIX/share/slung); or point SLUNG_REPORT_TEMPLATE at one",
                       tpl));
     const std::string templ = read_text(tpl);
     const std::size_t at = templ.find(kDataPlaceholder);
     if (at == std::string::npos)
-      throw InputError(fmt::format("{}: no data placeholder; rebuild it with scripts/web.sh", tpl));
+      throw InputError(fmt::format("{}: no data placeholder; rebuild it (web/build.mjs)", tpl));
 
     std::string data =
         fmt::format(R"({{"format":1,"generator":"slung report","created_utc":"{}","max_rows":{},)"

@@ -51,9 +51,14 @@ try {
   skip('playwright-core is not installed in web/ (run scripts/web.sh)');
 }
 if (!fs.existsSync(chromiumPath)) skip(`no Chromium at ${chromiumPath} (run scripts/web.sh)`);
-if (!process.env.SLUNG_REPORT_TEMPLATE &&
-    !fs.existsSync(path.join(root, 'web/dist/report-template.html'))) {
-  skip('web/dist/report-template.html is not built (run scripts/web.sh)');
+// The template slung finds (include/slung/io/data_dir.hpp): $SLUNG_REPORT_TEMPLATE, else
+// share/slung/report-template.html beside the binary (build tree) or one folder up (installed).
+const slungDir = path.dirname(slung.includes(path.sep) ? slung : execFileSync('sh',
+  ['-c', 'command -v "$0"', slung], { encoding: 'utf8' }).trim());
+const template = process.env.SLUNG_REPORT_TEMPLATE || [slungDir, path.dirname(slungDir)]
+  .map((d) => path.join(d, 'share/slung/report-template.html')).find((f) => fs.existsSync(f));
+if (!template || !fs.existsSync(template)) {
+  skip(`no report template beside ${slung} (share/slung/report-template.html: build slung)`);
 }
 
 // A hung browser must not hang ctest.

@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "slung/io/data_dir.hpp"  // bundled_scenario_dir()
 #include "slung/io/metrics.hpp"
 #include "slung/scenario/scenario.hpp"
 
@@ -27,8 +28,5 @@ struct RunResult {
 
 // Simulates s; writes the folder; returns ok = false when the run failed (summary says why).
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
-
-// Directory of the bundled scenarios (SLUNG_SCENARIOS overrides the compiled-in path).
-std::string bundled_scenario_dir();
 
 }  // namespace slung::io

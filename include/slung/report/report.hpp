@@ -1,12 +1,14 @@
 // `slung report`: one self-contained offline HTML file (viewer, styles and run data inlined)
-// from run folders (../shared/design/LOGS.md). The viewer is web/, bundled into
-// web/dist/report-template.html by scripts/web.sh; the data goes where the template has
-// the placeholder kDataPlaceholder.
+// from run folders (../shared/design/LOGS.md). The viewer is web/, bundled by the CMake build
+// (web/build.mjs) into share/slung/report-template.html of the build tree and of an installed
+// prefix; the data goes where the template has the placeholder kDataPlaceholder.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "slung/io/data_dir.hpp"
 
 namespace slung::report {
 
@@ -19,8 +21,8 @@ inline constexpr double kTimeResolution = 1e-10;
 
 inline constexpr const char* kDataPlaceholder = "/*__SLUNG_DATA__*/null";
 
-// The template: $SLUNG_REPORT_TEMPLATE if set, else the compiled-in SLUNG_REPORT_TEMPLATE
-// (empty when neither).
+// The template: $SLUNG_REPORT_TEMPLATE if set, else report-template.html in the data folder
+// (io::report_template_path(), slung/io/data_dir.hpp); empty when neither is found.
 std::string template_path();
 
 // Reads each run folder (log.csv and summary.json required, scenario.yaml optional) and writes
