@@ -13,11 +13,16 @@ option(SLUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(SLUNG_BUILD_TESTS "Build the test suite" ON)
 option(SLUNG_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The dependencies of the libraries; cmake/slungConfig.cmake.in finds the same for users.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(CLI11 REQUIRED)  # the command line only
 
 add_library(slung_warnings INTERFACE)
 target_compile_options(slung_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -35,8 +40,9 @@ add_compile_options(-ffile-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/=)
 
 # Data read at run time (slung/io/data_dir.hpp): the bundled scenarios and the report viewer,
 # in share/slung beside the executable in the build tree (build/slung, build/share/slung) and
-# in an installed prefix (P/bin/slung, P/share/slung). The lookup expects exactly this layout.
+# in the installed prefix (P/bin/slung, P/share/slung). The lookup expects exactly this layout.
 set(SLUNG_DATA_BUILD_DIR ${CMAKE_BINARY_DIR}/share/slung)
+set(SLUNG_INSTALL_DATADIR share/slung)
 
 # Numeric core: no I/O, no YAML, no printing.
 # One folder per layer, mirroring include/slung/ (docs/architecture.md).
@@ -46,32 +52,49 @@ foreach(layer IN LISTS SLUNG_CORE_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS src/${layer}/*.cpp)
   list(APPEND SLUNG_CORE_SOURCES ${layer_sources})
 endforeach()
+# The libraries are installed and exported as slung::core, slung::scenario, slung::io and
+# slung::report (the same names are ALIAS targets here). slung_warnings stays out of the
+# export: $<BUILD_INTERFACE:...>.
+set(SLUNG_INCLUDE_DIRS $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set(SLUNG_WARNINGS $<BUILD_INTERFACE:slung_warnings>)
+
 add_library(slung_core STATIC ${SLUNG_CORE_SOURCES})
-target_include_directories(slung_core PUBLIC include)
-target_link_libraries(slung_core PUBLIC Eigen3::Eigen PRIVATE slung_warnings)
+target_include_directories(slung_core PUBLIC ${SLUNG_INCLUDE_DIRS})
+target_link_libraries(slung_core PUBLIC Eigen3::Eigen PRIVATE ${SLUNG_WARNINGS})
 # Lets tests forbid heap allocation inside the step loop (Eigen's malloc guard).
 target_compile_definitions(slung_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 
 # Scenario files (YAML) -> plain configuration structs, with file:line errors.
 file(GLOB SLUNG_SCENARIO_SOURCES CONFIGURE_DEPENDS src/scenario/*.cpp)
 add_library(slung_scenario STATIC ${SLUNG_SCENARIO_SOURCES})
-target_include_directories(slung_scenario PUBLIC include)
-target_link_libraries(slung_scenario PUBLIC slung_core yaml-cpp fmt::fmt PRIVATE slung_warnings)
+target_include_directories(slung_scenario PUBLIC ${SLUNG_INCLUDE_DIRS})
+target_link_libraries(slung_scenario PUBLIC slung_core yaml-cpp fmt::fmt
+                      PRIVATE ${SLUNG_WARNINGS})
 
 # Run output (log.csv, summary.json, scenario.yaml) and the run driver.
 file(GLOB SLUNG_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
-find_package(Threads REQUIRED)
 add_library(slung_io STATIC ${SLUNG_IO_SOURCES})
-target_include_directories(slung_io PUBLIC include)
+target_include_directories(slung_io PUBLIC ${SLUNG_INCLUDE_DIRS})
 target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_json fmt::fmt
-                      Threads::Threads PRIVATE slung_warnings)
+                      Threads::Threads PRIVATE ${SLUNG_WARNINGS})
 
 # Offline HTML report (slung report): run data injected into the viewer template (web/,
 # bundled below into share/slung/report-template.html).
 add_library(slung_report STATIC src/report/report.cpp)
-target_include_directories(slung_report PUBLIC include)
+target_include_directories(slung_report PUBLIC ${SLUNG_INCLUDE_DIRS})
 target_link_libraries(slung_report PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-                      PRIVATE slung_warnings)
+                      PRIVATE ${SLUNG_WARNINGS})
+
+# Only in the installed package's targets: lets programs built against an installed slung find
+# its data (slung/io/data_dir.hpp). $<INSTALL_PREFIX> becomes the prefix computed from where
+# slungTargets.cmake is found, so a moved prefix still works.
+set(SLUNG_DATA_DIR_DEFINE "SLUNG_INSTALLED_DATA_DIR=\"$<INSTALL_PREFIX>/${SLUNG_INSTALL_DATADIR}\"")
+foreach(lib IN ITEMS core scenario io report)
+  add_library(slung::${lib} ALIAS slung_${lib})
+  set_target_properties(slung_${lib} PROPERTIES EXPORT_NAME ${lib})
+  target_compile_definitions(slung_${lib} INTERFACE "$<INSTALL_INTERFACE:${SLUNG_DATA_DIR_DEFINE}>")
+endforeach()
 
 # The bundled scenarios, copied into the build tree's data folder.
 file(GLOB SLUNG_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.yaml)
@@ -117,10 +140,41 @@ add_custom_command(
 add_custom_target(slung_viewer ALL DEPENDS ${SLUNG_VIEWER})
 
 add_executable(slung apps/slung/main.cpp)
-target_link_libraries(slung PRIVATE slung_io slung_report CLI11::CLI11 slung_warnings)
+target_link_libraries(slung PRIVATE slung::io slung::report CLI11::CLI11 slung_warnings)
 set_target_properties(slung PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # `cmake --build build --target slung` (scripts/quickstart.sh) also makes its data.
 add_dependencies(slung slung_scenarios slung_viewer)
+
+# Installation: cmake --install build --prefix P (README "Install and build against slung").
+install(TARGETS slung RUNTIME DESTINATION bin)  # bin/ and share/slung: data_dir.hpp
+install(TARGETS slung_core slung_scenario slung_io slung_report
+        EXPORT slungTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/slung DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${SLUNG_SCENARIO_COPIES} DESTINATION ${SLUNG_INSTALL_DATADIR}/scenarios)
+install(FILES ${SLUNG_VIEWER} DESTINATION ${SLUNG_INSTALL_DATADIR})
+
+set(SLUNG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
+install(EXPORT slungTargets NAMESPACE slung:: DESTINATION ${SLUNG_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/slungConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/slungConfig.cmake
+                              INSTALL_DESTINATION ${SLUNG_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/slungConfigVersion.cmake
+                                 COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/slungConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/slungConfigVersion.cmake
+        DESTINATION ${SLUNG_INSTALL_CMAKEDIR})
+
+# pkg-config: the prefix is found from the .pc file's own location (${pcfiledir}), so a moved
+# prefix still works. Static libraries, so the dependencies are in Requires and Libs.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  message(FATAL_ERROR "slung: CMAKE_INSTALL_LIBDIR must be relative for slung.pc")
+endif()
+file(RELATIVE_PATH SLUNG_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" SLUNG_PC_TO_PREFIX "${SLUNG_PC_TO_PREFIX}")
+configure_file(cmake/slung.pc.in ${CMAKE_CURRENT_BINARY_DIR}/slung.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/slung.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(SLUNG_BUILD_TESTS)
   enable_testing()

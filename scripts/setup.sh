@@ -2,7 +2,7 @@
 # Installs the Debian packages slung needs to build and test; a no-op when all are present.
 set -euo pipefail
 pkgs=(build-essential cmake g++ git python3 libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
-      nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format)
+      nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format pkgconf)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -7,7 +7,7 @@ set(SLUNG_CHECK_RUN "${CMAKE_SOURCE_DIR}/../shared/tools/check-run" CACHE FILEPA
 file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
 list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
-target_link_libraries(slung_tests PRIVATE slung_io slung_report GTest::gtest_main slung_warnings)
+target_link_libraries(slung_tests PRIVATE slung::io slung::report GTest::gtest_main slung_warnings)
 # The tests may read the source tree (test_scenario.cpp reads scenarios/ there); the bundled
 # scenarios through io::bundled_scenario_dir() are the build tree's copies (build/share/slung).
 target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp"
@@ -35,3 +35,16 @@ add_test(NAME report_browser
          COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
                  $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Install, move the prefix, use it from elsewhere: the installed slung, pkg-config and
+# find_package(slung) (tests/install_test.sh); and no source path in the slung binary.
+set(SLUNG_CONSUMER_FLAGS "")
+if(SLUNG_SANITIZE)
+  set(SLUNG_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_relocated
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} $<TARGET_FILE:slung> ${CMAKE_CXX_COMPILER}
+                 ${CMAKE_BINARY_DIR}/install_tmp "${SLUNG_CONSUMER_FLAGS}")
+set_tests_properties(install_relocated PROPERTIES ENVIRONMENT "CMAKE=${CMAKE_COMMAND}"
+                                                  TIMEOUT 300)
