@@ -6,8 +6,8 @@
 //      overriding its own item when set and not empty;
 //   2. relative to the running executable (/proc/self/exe): <exe_dir>/share/slung (the build
 //      tree: build/slung and build/share/slung), then <exe_dir>/../share/slung (an installed
-//      prefix: P/bin/slung and P/share/slung; also build/tests/* and build/bench/*), so an
-//      installed prefix can be moved anywhere;
+//      prefix: P/bin/slung and P/share/slung; also build/tests/*), so an installed prefix
+//      can be moved anywhere;
 //   3. folders registered with add_data_dir(), in registration order.
 //
 // Programs of your own built against an installed slung live elsewhere, so step 2 does not
@@ -16,10 +16,10 @@
 // SLUNG_INSTALLED_DATA_DIR="<prefix>/share/slung", the prefix being where slungConfig.cmake
 // was found (computed at find_package time, so a moved prefix still works), and every
 // translation unit that includes this header registers it before main(). pkg-config cannot
-// carry a quoted string define portably, so with pkg-config call
-// add_data_dir("$(pkg-config --variable=slung_datadir slung)") yourself, or set the
-// environment variables above. The lookup is header-only: no link-order dependency between
-// slung_io and slung_report, which both use it.
+// carry a quoted string define portably, so with pkg-config pass the folder that
+// `pkg-config --variable=slung_datadir slung` prints to add_data_dir() yourself, or set the
+// environment variables above. The lookup is header-only, so slung_report uses it without
+// depending on slung_io (link order: slung_io slung_report slung_scenario slung_core).
 #pragma once
 
 #include <cstdlib>
