@@ -8,8 +8,12 @@ file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
 list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/test_controller_contract.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
-target_link_libraries(slung_tests PRIVATE slung_io GTest::gtest_main slung_warnings)
+target_link_libraries(slung_tests PRIVATE slung::io slung::report GTest::gtest_main slung_warnings)
+# The tests may read the source tree (test_scenario.cpp reads scenarios/ there, GoldenLogs the
+# recorded columns); the bundled scenarios through io::bundled_scenario_dir() are the build
+# tree's copies (build/share/slung).
 target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp"
+                           SLUNG_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
                            SLUNG_GOLDEN_LOGS="${CMAKE_CURRENT_SOURCE_DIR}/golden/log_columns.tsv")
 gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
 
@@ -36,12 +40,21 @@ set_tests_properties(cli_end_to_end PROPERTIES SKIP_RETURN_CODE 77)
 
 # The offline HTML report in headless Chromium: generates reports from real runs, checks the 3D
 # view, the plots, scrubbing and a two-run overlay (tests/browser; needs scripts/web.sh).
-find_program(SLUNG_NODE node)
-if(SLUNG_NODE)
-  add_test(NAME report_browser
-           COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
-                   $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
-  set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
-else()
-  message(STATUS "node not found: the report_browser test is not registered (scripts/web.sh)")
+# It uses the template the build made beside the binary (build/share/slung).
+add_test(NAME report_browser
+         COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
+                 $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Install, move the prefix, use it from elsewhere: the installed slung, pkg-config and
+# find_package(slung) (tests/install_test.sh); and no source path in the slung binary.
+set(SLUNG_CONSUMER_FLAGS "")
+if(SLUNG_SANITIZE)
+  set(SLUNG_CONSUMER_FLAGS "-fsanitize=address,undefined")
 endif()
+add_test(NAME install_relocated
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} $<TARGET_FILE:slung> ${CMAKE_CXX_COMPILER}
+                 ${CMAKE_BINARY_DIR}/install_tmp "${SLUNG_CONSUMER_FLAGS}")
+set_tests_properties(install_relocated PROPERTIES ENVIRONMENT "CMAKE=${CMAKE_COMMAND}"
+                                                  TIMEOUT 300)

@@ -69,8 +69,16 @@ int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
 }
 
 int cmd_list() {
+  const std::string dir = slung::io::bundled_scenario_dir();
+  if (dir.empty() || !fs::is_directory(dir)) {
+    fmt::print(stderr, "slung: list: no bundled scenario folder ({}; set SLUNG_SCENARIOS)\n",
+               dir.empty()
+                   ? "no data folder share/slung in " + slung::io::data_dir_candidates_text()
+                   : dir + " is not a folder");
+    return 2;
+  }
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(slung::io::bundled_scenario_dir()))
+  for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) {

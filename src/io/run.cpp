@@ -19,16 +19,17 @@ namespace slung::io {
 
 namespace fs = std::filesystem;
 
-std::string bundled_scenario_dir() {
-  if (const char* e = std::getenv("SLUNG_SCENARIOS")) return e;
-  return SLUNG_SCENARIO_DIR;
-}
-
 std::string resolve_scenario(const std::string& arg) {
   if (fs::exists(arg)) return arg;
-  const fs::path bundled = fs::path(bundled_scenario_dir()) / (arg + ".yaml");
+  const std::string dir = bundled_scenario_dir();
+  if (dir.empty())
+    throw scenario::ScenarioError(fmt::format(
+        "{}: no such scenario file (and no bundled scenarios: no data folder share/slung in {}; "
+        "set SLUNG_SCENARIOS)",
+        arg, data_dir_candidates_text()));
+  const fs::path bundled = fs::path(dir) / (arg + ".yaml");
   if (fs::exists(bundled)) return bundled.string();
-  const fs::path named = fs::path(bundled_scenario_dir()) / arg;
+  const fs::path named = fs::path(dir) / arg;
   if (fs::exists(named)) return named.string();
   throw scenario::ScenarioError(
       fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "

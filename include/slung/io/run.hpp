@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "slung/io/data_dir.hpp"  // bundled_scenario_dir()
 #include "slung/io/metrics.hpp"
 #include "slung/scenario/scenario.hpp"
 
@@ -29,10 +30,7 @@ struct RunResult {
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
 
 // A scenario argument: a file path, or the name of a bundled scenario (with or without .yaml).
-// Throws scenario::ScenarioError when it is neither.
+// Throws scenario::ScenarioError when it is neither (or when there is no data folder).
 std::string resolve_scenario(const std::string& arg);
-
-// Directory of the bundled scenarios (SLUNG_SCENARIOS overrides the compiled-in path).
-std::string bundled_scenario_dir();
 
 }  // namespace slung::io
