@@ -5,9 +5,14 @@
 # program (tests/install/consumer.cpp) that runs and reports too. Also: no path to the source
 # folder is compiled into the slung binary, and nothing installed names the original prefix.
 #
-#   install_test.sh BUILD_DIR SOURCE_DIR SLUNG_BIN CXX TMP [EXTRA_CXX_FLAGS]
+# Then examples/custom_controller, a user's controller outside the tree, is configured and built
+# against the moved prefix; it runs ch3_step with controller.type: example_pd (the run folder
+# passes check-run --newton when CHECK_RUN is given), flies the controller contract, and bad
+# input exits 2.
+#
+#   install_test.sh BUILD_DIR SOURCE_DIR SLUNG_BIN CXX TMP [EXTRA_CXX_FLAGS [CHECK_RUN]]
 set -u
-BUILD=$1 SRC=$2 SLUNG=$3 CXX=$4 TMP=$5 EXTRA=${6:-}
+BUILD=$1 SRC=$2 SLUNG=$3 CXX=$4 TMP=$5 EXTRA=${6:-} CHECK_RUN=${7:-}
 CMAKE=${CMAKE:-cmake}
 fail=0
 bad() { echo "FAIL: $*"; fail=1; }
@@ -107,6 +112,28 @@ if [ -x cm_build/consumer ]; then
   grep -q '^scenario ch3_step$' cm_run.log || bad "consumer: $(cat cm_run.log)"
   grep -q "^data $P/share/slung$" cm_run.log || bad "consumer data folder: $(cat cm_run.log)"
   [ -s cm_out/log.csv ] && [ -s cm_out/report.html ] || bad "consumer wrote no run or report"
+fi
+
+step "examples/custom_controller against the moved prefix"
+"$CMAKE" -S "$SRC/examples/custom_controller" -B ex_build -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$P" -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_CXX_FLAGS="$EXTRA" \
+  -DCMAKE_EXE_LINKER_FLAGS="$EXTRA" > ex.log 2>&1 || { cat ex.log; bad "example configure"; }
+"$CMAKE" --build ex_build >> ex.log 2>&1 || { cat ex.log; bad "example build"; }
+if [ -x ex_build/custom_controller ]; then
+  ex_build/custom_controller ch3_step --out pd > ex_run.log 2>&1 ||
+    { cat ex_run.log; bad "custom_controller ch3_step"; }
+  grep -q '"status": "ok"' pd/summary.json || bad "example run: status not ok"
+  grep -q 'type: example_pd' pd/scenario.yaml || bad "example run: not example_pd"
+  if [ -n "$CHECK_RUN" ] && [ -f "$CHECK_RUN" ]; then
+    out=$(python3 "$CHECK_RUN" pd --newton) || bad "example run: check-run: $out"
+  fi
+  ex_build/custom_controller ch3_step --contract > ex_contract.log 2>&1 ||
+    { cat ex_contract.log; bad "example_pd fails the controller contract"; }
+  msg=$(ex_build/custom_controller ch3_step --set controller.kp=-1 --out bad 2>&1); code=$?
+  [ $code -eq 2 ] || bad "example bad input exited $code"
+  case "$msg" in *"key 'controller.kp': must be > 0 (got -1)"*) ;;
+    *) bad "example bad input message: $msg" ;; esac
+  [ ! -e bad ] || bad "example bad input wrote a folder"
 fi
 
 [ $fail -eq 0 ] && echo "install_relocated: ok"
