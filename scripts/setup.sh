@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages slung needs to build and test; a no-op when all are present.
 set -euo pipefail
-pkgs=(build-essential cmake g++ git python3 libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
+pkgs=(build-essential cmake g++ git python3 python3-yaml libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
       nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format pkgconf)
 missing=()
 for p in "${pkgs[@]}"; do
