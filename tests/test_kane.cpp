@@ -8,8 +8,8 @@
 #include <numbers>
 #include <random>
 
-#include "slung/dynamics/kane_single_lift.hpp"
 #include "slung/control/controllers.hpp"
+#include "slung/dynamics/kane_single_lift.hpp"
 #include "slung/world/single_lift_sim.hpp"
 
 using namespace slung;

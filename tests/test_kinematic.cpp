@@ -10,8 +10,8 @@
 #include <random>
 
 #include "slung/control/controllers.hpp"
-#include "slung/io/run.hpp"
 #include "slung/control/kinematic.hpp"
+#include "slung/io/run.hpp"
 
 using namespace slung;
 using Eigen::Vector3d;

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <random>
 
-#include "slung/dynamics/multibody.hpp"
 #include "slung/control/controllers.hpp"
+#include "slung/dynamics/multibody.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/single_lift_sim.hpp"
 
@@ -291,7 +291,8 @@ double max_length_error(const MultibodySim& s) {
   double e = 0;
   for (std::size_t i = 0; i < s.model().mb.cables.size(); ++i)
     if (s.state().active[i])
-      e = std::max(e, std::abs(s.plant().workspace().cable[i].length - s.model().mb.cables[i].length));
+      e = std::max(e,
+                   std::abs(s.plant().workspace().cable[i].length - s.model().mb.cables[i].length));
   return e;
 }
 

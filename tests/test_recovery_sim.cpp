@@ -142,10 +142,8 @@ TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
     // Threshold + the sensing delay of the condition + one control period.
     const double dtc = m.rates.control_period;
     double bound = dtc;
-    if (c.reason == AbortReason::kOverweight)
-      bound += fsp.weight_time + m.rates.sensor_period;
-    if (c.reason == AbortReason::kLink)
-      bound += fsp.link_timeout + m.network.links[0].latency;
+    if (c.reason == AbortReason::kOverweight) bound += fsp.weight_time + m.rates.sensor_period;
+    if (c.reason == AbortReason::kLink) bound += fsp.link_timeout + m.network.links[0].latency;
     if (c.reason == AbortReason::kRtk)
       bound += fsp.rtk_timeout + m.uav_gnss[0].latency + m.uav_gnss[0].period;
     const double lat = r.metric("abort_latency_s");

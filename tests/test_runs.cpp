@@ -303,8 +303,7 @@ TEST(PlatformRuns, PerfectAgentsSeeTheTruth) {
         // What the formation controller heard from the others over the instant radio.
         if (const auto* pc = dynamic_cast<const PassivityController*>(&a.controller()))
           for (std::size_t j = 0; j < nu; ++j)
-            if (j != u)
-              worst = std::max(worst, (pc->heard_p(static_cast<int>(j)) - p[j]).norm());
+            if (j != u) worst = std::max(worst, (pc->heard_p(static_cast<int>(j)) - p[j]).norm());
       }
     }
     EXPECT_EQ(worst, 0.0) << name;

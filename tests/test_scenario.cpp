@@ -130,9 +130,9 @@ TEST(Scenario, OverridesApplyAndAreReportedAsSuch) {
   const std::string f = write("case.yaml", kBase);
   const Scenario s = load_scenario(f, {"uav.mass=2.2", "controller.model.load_mass=0.325"});
   EXPECT_DOUBLE_EQ(s.single_lift.plant.m_c, 2.2);
-  EXPECT_DOUBLE_EQ(
-      dynamic_cast<const slung::BacksteppingSpec&>(*s.single_lift.controller).params.backstepping.model.m_L,
-      0.325);
+  EXPECT_DOUBLE_EQ(dynamic_cast<const slung::BacksteppingSpec&>(*s.single_lift.controller)
+                       .params.backstepping.model.m_L,
+                   0.325);
   EXPECT_DOUBLE_EQ(s.single_lift.plant.m_L, 0.25);
   EXPECT_EQ(error_of(kBase, {"uav.mass=-1"}),
             file() + ": --set uav.mass: key 'uav.mass': must be > 0 (got -1)");
@@ -326,6 +326,7 @@ TEST(Scenario, ControllerMissingItsRequiredParameters) {
 
 TEST(Scenario, ControllerKeysOfAnotherTypeAreRejected) {
   // Passivity gains under the backstepping controller: unknown, with the nearest valid key.
-  const std::string e = error_of(replace(kBase, "  period: 0.01\n", "  period: 0.01\n  design: 2\n"));
+  const std::string e =
+      error_of(replace(kBase, "  period: 0.01\n", "  period: 0.01\n  design: 2\n"));
   EXPECT_NE(e.find(file() + ":12: key 'controller.design'"), std::string::npos) << e;
 }

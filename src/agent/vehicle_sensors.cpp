@@ -15,8 +15,8 @@ std::string validate(const VehicleSensorParams& p, double dt) {
   return {};
 }
 
-void VehicleSensors::init(const VehicleSensorParams& p, double dt, std::uint64_t seed, const Vec3& p0,
-                        const Vec3& v0) {
+void VehicleSensors::init(const VehicleSensorParams& p, double dt, std::uint64_t seed,
+                          const Vec3& p0, const Vec3& v0) {
   p_ = p;
   g_ = p.imu.g;
   m_ = VehicleMeasurement{};

@@ -233,8 +233,7 @@ std::unique_ptr<Controller> PassivitySpec::make(const VehicleContext& ctx) const
 }
 
 PassivityController::PassivityController(const VehicleContext& ctx, const PassivityParams& p)
-    : Controller(ctx), p_(p), z_d_(desired_links(p)), heard_p_(ctx.team_p0),
-      heard_v_(ctx.team_v0) {
+    : Controller(ctx), p_(p), z_d_(desired_links(p)), heard_p_(ctx.team_p0), heard_v_(ctx.team_v0) {
   z_.assign(p_.graph.edges.size(), Vec3::Zero());
   z_dot_.assign(p_.graph.edges.size(), Vec3::Zero());
 }
@@ -268,8 +267,7 @@ void PassivityController::update(const ControlInput& in, ControlOutput& out) {
   pin.mass = context().mass;
   pin.z = &z_;
   pin.z_dot = &z_dot_;
-  out.setpoint.force =
-      passivity_update(p_, context().index, s_, pin, z_d_, mission_, in.dt);
+  out.setpoint.force = passivity_update(p_, context().index, s_, pin, z_d_, mission_, in.dt);
   out.setpoint.hold_yaw = true;
   // The mission velocity of the shared plan, one period on.
   mission_advance(p_.mission, mission_, in.t, in.dt);

@@ -20,8 +20,7 @@ std::unique_ptr<Controller> NetRecoverySpec::make(const VehicleContext& ctx) con
   return std::make_unique<NetRecoveryController>(ctx, params);
 }
 
-NetRecoveryController::NetRecoveryController(const VehicleContext& ctx,
-                                             const NetRecoveryParams& p)
+NetRecoveryController::NetRecoveryController(const VehicleContext& ctx, const NetRecoveryParams& p)
     : Controller(ctx), p_(p), z_d_(desired_links(p.passivity)) {
   z_.assign(z_d_.size(), Vec3::Zero());
   z_dot_.assign(z_d_.size(), Vec3::Zero());

@@ -12,14 +12,18 @@ namespace slung::io {
 namespace {
 
 // The commanded force and thrust limit of vehicle k.
-Vec3 commanded(const SingleLiftPlant& p, int) { return p.state().F_cmd; }
+Vec3 commanded(const SingleLiftPlant& p, int) {
+  return p.state().F_cmd;
+}
 Vec3 commanded(const MultibodyPlant& p, int k) {
   return p.state().F_cmd[static_cast<std::size_t>(k)];
 }
 Vec3 commanded(const RecoveryPlant& p, int k) {
   return p.state().F_cmd[static_cast<std::size_t>(k)];
 }
-double thrust_max(const SingleLiftPlant& p, int) { return p.model().uav.thrust_max; }
+double thrust_max(const SingleLiftPlant& p, int) {
+  return p.model().uav.thrust_max;
+}
 double thrust_max(const MultibodyPlant& p, int k) {
   return p.model().uavs[static_cast<std::size_t>(k)].params.thrust_max;
 }
@@ -97,7 +101,8 @@ std::vector<scenario::ContractCase> contract_cases(const scenario::ControllerTyp
   if (!t.contract.empty()) return t.contract;
   std::vector<scenario::ContractCase> out;
   for (const std::string& f : t.families) {
-    const std::string s = f == "recovery" ? std::string("ch8_recovery") : "contract/" + f + "_hover";
+    const std::string s =
+        f == "recovery" ? std::string("ch8_recovery") : "contract/" + f + "_hover";
     out.push_back({s, {"controller.type=" + t.name}});
   }
   return out;

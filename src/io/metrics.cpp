@@ -301,8 +301,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, const Passiv
     Eigen::Vector3d e_mean = Eigen::Vector3d::Zero(), t_mean = Eigen::Vector3d::Zero();
     double cnt = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (pp.saturate && th.norm(i) >= pp.theta_max * (1 - 1e-9))
-        saturated[i] = 1;
+      if (pp.saturate && th.norm(i) >= pp.theta_max * (1 - 1e-9)) saturated[i] = 1;
       if (t[i] < t_end - 10.0) continue;
       e_mean += Eigen::Vector3d((*th.x)[i], (*th.y)[i], (*th.z)[i]);
       t_mean += Eigen::Vector3d((*fe.x)[i] + (*fc.x)[i], (*fe.y)[i] + (*fc.y)[i],
@@ -362,9 +361,9 @@ void kinematic_metrics(const Series& s, const MultibodySimModel& m, const Kinema
   out["load_drift_m"] = drift;
   if (kp.transport) {
     const std::size_t l = n - 1;
-    out["load_final_error_m"] = std::hypot((*lp.x)[l] - kp.load_target.x(),
-                                           (*lp.y)[l] - kp.load_target.y(),
-                                           (*lp.z)[l] - kp.load_target.z());
+    out["load_final_error_m"] =
+        std::hypot((*lp.x)[l] - kp.load_target.x(), (*lp.y)[l] - kp.load_target.y(),
+                   (*lp.z)[l] - kp.load_target.z());
     out["formation_error_max_transport_deg"] = during;
   }
 }
@@ -475,8 +474,10 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
   out["wire_alignment_error_max_deg"] = worst_align;
   // The metrics of the thesis' controller families, from their parameters.
   const ControllerSpec* c = m.controller.get();
-  if (const auto* p = dynamic_cast<const PassivitySpec*>(c)) passivity_metrics(s, m, p->params, out);
-  if (const auto* k = dynamic_cast<const KinematicSpec*>(c)) kinematic_metrics(s, m, k->params, out);
+  if (const auto* p = dynamic_cast<const PassivitySpec*>(c))
+    passivity_metrics(s, m, p->params, out);
+  if (const auto* k = dynamic_cast<const KinematicSpec*>(c))
+    kinematic_metrics(s, m, k->params, out);
   if (const auto* f = dynamic_cast<const PathFollowingSpec*>(c))
     path_following_metrics(s, m, f->params, out);
   nav_metrics(s, m.uavs.size(), out);

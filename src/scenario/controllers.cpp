@@ -118,7 +118,6 @@ std::shared_ptr<const ControllerSpec> read_backstepping(Section& c, const Contro
   return spec;
 }
 
-
 // Chapter 7 formation controller of a multibody scenario.
 std::shared_ptr<const ControllerSpec> read_passivity(Section& ctl, const ControllerWorld& cw) {
   const MultibodySimModel& w = *cw.multibody;
@@ -208,7 +207,8 @@ std::shared_ptr<const ControllerSpec> read_kinematic(Section& ctl, const Control
   const MultibodySimModel& w = *cw.multibody;
   auto spec = std::make_shared<KinematicSpec>();
   KinematicParams& p = spec->params;
-  for (std::size_t k = 0; k < w.uavs.size(); ++k) spec->wire_length.push_back(w.mb.cables[k].length);
+  for (std::size_t k = 0; k < w.uavs.size(); ++k)
+    spec->wire_length.push_back(w.mb.cables[k].length);
   const std::size_t n = w.uavs.size();
   require_own_cables(ctl, w, "kinematic", "wire");
   p.k1 = ctl.number("k1", p.k1, positive());
@@ -242,8 +242,7 @@ std::shared_ptr<const ControllerSpec> read_kinematic(Section& ctl, const Control
 
 // Chapter 6 coordinated path following: vehicle k on cable k; the formation's wire lengths are
 // the cables'.
-std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl,
-                                                          const ControllerWorld& cw) {
+std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl, const ControllerWorld& cw) {
   const MultibodySimModel& w = *cw.multibody;
   auto spec = std::make_shared<PathFollowingSpec>();
   PathFollowingParams& p = spec->params;
@@ -334,20 +333,32 @@ std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl,
 std::vector<ControllerType> builtin_types() {
   // Contract cases: each controller in its own thesis case (the first 10 s of it).
   const auto in = [](const char* scenario) { return std::vector<ContractCase>{{scenario, {}}}; };
-  ControllerType none{"none", {"single_lift", "multibody"}, "no feedback: a scripted force",
-                      read_open_loop, {}};
-  ControllerType bs{"backstepping", {"single_lift"},
-                    "Ch. 3 backstepping with swing damping (Figure 3.16)", read_backstepping,
+  ControllerType none{
+      "none", {"single_lift", "multibody"}, "no feedback: a scripted force", read_open_loop, {}};
+  ControllerType bs{"backstepping",
+                    {"single_lift"},
+                    "Ch. 3 backstepping with swing damping (Figure 3.16)",
+                    read_backstepping,
                     in("ch3_step_damped")};
-  ControllerType cc{"cancel_constraint", {"multibody"},
-                    "Ch. 4 Section 4.4.3: cancel the measured cable force", read_cancel_constraint,
+  ControllerType cc{"cancel_constraint",
+                    {"multibody"},
+                    "Ch. 4 Section 4.4.3: cancel the measured cable force",
+                    read_cancel_constraint,
                     in("ch4_three_offset")};
-  ControllerType kin{"kinematic", {"multibody"}, "Ch. 5 distributed kinematic control",
-                     read_kinematic, in("ch5_formation")};
-  ControllerType pf{"path_following", {"multibody"}, "Ch. 6 coordinated path following",
-                    read_path_following, in("ch6_circle")};
-  ControllerType pa{"passivity", {"multibody"},
-                    "Ch. 7 passivity-based formation control (Designs 1, 2)", read_passivity,
+  ControllerType kin{"kinematic",
+                     {"multibody"},
+                     "Ch. 5 distributed kinematic control",
+                     read_kinematic,
+                     in("ch5_formation")};
+  ControllerType pf{"path_following",
+                    {"multibody"},
+                    "Ch. 6 coordinated path following",
+                    read_path_following,
+                    in("ch6_circle")};
+  ControllerType pa{"passivity",
+                    {"multibody"},
+                    "Ch. 7 passivity-based formation control (Designs 1, 2)",
+                    read_passivity,
                     {{"ch7_design1", {}}, {"ch7_design2_rtk_fused", {}}}};
   ControllerType nr = net_recovery_controller_type();
   nr.contract = in("ch8_recovery");
@@ -379,8 +390,8 @@ void register_controller(ControllerType type) {
     if (t.name == type.name)
       for (const std::string& f : type.families)
         if (serves(t, f))
-          throw std::invalid_argument(fmt::format(
-              "register_controller: '{}' is already registered for {}", type.name, f));
+          throw std::invalid_argument(
+              fmt::format("register_controller: '{}' is already registered for {}", type.name, f));
   r.types.push_back(std::move(type));
 }
 

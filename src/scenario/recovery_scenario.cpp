@@ -309,8 +309,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
                                   w.rates.control_period, team.coordinator_period));
   // The team's controller: the coordinator's timing, the planned start of the net.
   net_recovery_plan(team, w.runway, w.gate, w.initial[0].p, w.initial[1].p, w.initial[2].p,
-                    w.mb.bodies[static_cast<std::size_t>(w.net)].mass, dt,
-                    w.rates.control_period);
+                    w.mb.bodies[static_cast<std::size_t>(w.net)].mass, dt, w.rates.control_period);
   ControllerWorld cw;
   cw.family = "recovery";
   cw.vehicles = 2;

@@ -85,9 +85,7 @@ void check_period(Section& s, const std::string& key, double period, double dt) 
                             dt, period));
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 // The sensor grid of the perfect profile, and the scenario-wide on-board sensors.
 void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs, bool with_gnss) {

@@ -1,8 +1,8 @@
 #include "slung/world/multibody_sim.hpp"
 
-#include "slung/world/autopilot_input.hpp"
-
 #include <cmath>
+
+#include "slung/world/autopilot_input.hpp"
 
 namespace slung {
 

@@ -1,10 +1,10 @@
 #include "slung/world/recovery_sim.hpp"
 
-#include "slung/world/autopilot_input.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "slung/world/autopilot_input.hpp"
 
 namespace slung {
 
@@ -277,8 +277,8 @@ void RecoveryPlant::apply(int k, const Setpoint& sp, double) {
   const auto ku = static_cast<std::size_t>(k);
   const MbUav& u = model_.uavs[ku];
   AutopilotSetpoint a;
-  autopilot_input(u.autopilot, u.params, sp, mb_attitude(model_.mb, state_.x, k),
-                  state_.F_cmd[ku], a);
+  autopilot_input(u.autopilot, u.params, sp, mb_attitude(model_.mb, state_.x, k), state_.F_cmd[ku],
+                  a);
   if (u.autopilot.mode == AutopilotMode::kAttitude) state_.setpoint[ku] = a;
   if (sp.release && !state_.released) release_net();
 }

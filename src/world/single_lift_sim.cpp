@@ -1,9 +1,9 @@
 #include "slung/world/single_lift_sim.hpp"
 
-#include "slung/world/autopilot_input.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "slung/world/autopilot_input.hpp"
 
 namespace slung {
 

@@ -83,12 +83,12 @@ struct ControlInput {
 // Where a controller runs, fixed when it is made: the configuration the vehicle's software is
 // loaded with (its index, its radio node, its own mass, the team's planned start positions).
 struct VehicleContext {
-  int index = 0;     // 0-based vehicle index (uav index + 1 in names)
-  int node = 0;      // its radio node
-  int vehicles = 1;  // vehicles in the team
-  double mass = 1.0;  // kg, the vehicle's own mass
-  double g = 9.81;    // m/s^2
-  double period = 0.01;  // s, control period
+  int index = 0;                       // 0-based vehicle index (uav index + 1 in names)
+  int node = 0;                        // its radio node
+  int vehicles = 1;                    // vehicles in the team
+  double mass = 1.0;                   // kg, the vehicle's own mass
+  double g = 9.81;                     // m/s^2
+  double period = 0.01;                // s, control period
   std::vector<Vec3> team_p0, team_v0;  // planned start positions / velocities of every vehicle
 };
 

@@ -62,8 +62,8 @@ struct VehicleMeasurement {
   // perfect sensors; else the angles of the measured wire direction and a filtered difference of
   // new encoder samples, wire_rate_tau), refreshed on the sensor grid.
   Eigen::Vector2d load_angles = Eigen::Vector2d::Zero(), load_rates = Eigen::Vector2d::Zero();
-  bool gnss_valid = false;  // at least one GNSS sample has arrived
-  bool pilot_abort = false;  // the safety pilot's abort switch
+  bool gnss_valid = false;      // at least one GNSS sample has arrived
+  bool pilot_abort = false;     // the safety pilot's abort switch
   int catches = 0, misses = 0;  // Ch. 8: net catches / misses detected so far
 };
 

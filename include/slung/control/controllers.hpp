@@ -137,7 +137,7 @@ class PathFollowingController final : public Controller {
  private:
   PathFollowingParams p_;
   PathFollowingState s_;
-  std::vector<int> nb_;  // its neighbours in the communication graph
+  std::vector<int> nb_;                                // its neighbours in the communication graph
   std::vector<double> heard_gamma_, heard_gamma_dot_;  // per node
   std::vector<double> nb_gamma_, nb_gamma_dot_;        // per neighbour
 };

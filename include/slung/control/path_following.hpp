@@ -11,8 +11,8 @@
 
 #include <vector>
 
-#include "slung/math/graph.hpp"
 #include "slung/guidance/formation_path.hpp"
+#include "slung/math/graph.hpp"
 
 namespace slung {
 

@@ -21,8 +21,8 @@ struct NetRecoveryParams {
   VirtualRunway runway;
   ImpactGate gate;
   double coordinator_period = 0.1;  // s (the thesis' 10 Hz net-recovery coordinator)
-  long coordinator_every = 5;   // control ticks per coordinator tick
-  double coordinator_dt = 0.1;  // s, the coordinator's period (the thesis' 10 Hz)
+  long coordinator_every = 5;       // control ticks per coordinator tick
+  double coordinator_dt = 0.1;      // s, the coordinator's period (the thesis' 10 Hz)
   AlongTrackParams along;
   double along_hold_gain = 0.5;  // 1/s, along-track position hold outside the start profile
   // 1/s: during start, v += along_gain (x_profile - x_net); 0 = the profile purely open loop.
@@ -73,7 +73,7 @@ struct CoordinatorState {
 // What the coordinator knows at one of its ticks.
 struct CoordinatorInput {
   double t = 0.0;
-  bool fw_valid = false;                   // a fixed-wing RTK message has arrived
+  bool fw_valid = false;                          // a fixed-wing RTK message has arrived
   Vec3 fw_p = Vec3::Zero(), fw_v = Vec3::Zero();  // its position extrapolated to t, velocity
   Vec3 p1 = Vec3::Zero(), p2 = Vec3::Zero();      // the multirotors' navigation positions
   bool catch_detected = false, miss_detected = false;

@@ -19,16 +19,16 @@ namespace slung::io {
 
 struct ContractReport {
   std::string type, scenario, family;
-  std::string error;                 // a run that failed (empty when it ran to the end)
-  double duration = 0.0;             // s flown
-  bool finite = true;                // every logged value and every setpoint finite
-  double max_force_ratio = 0.0;      // max |F_cmd| / thrust_max over vehicles and steps
-  double max_excursion = 0.0;        // m, the farthest any vehicle got from its start
+  std::string error;             // a run that failed (empty when it ran to the end)
+  double duration = 0.0;         // s flown
+  bool finite = true;            // every logged value and every setpoint finite
+  double max_force_ratio = 0.0;  // max |F_cmd| / thrust_max over vehicles and steps
+  double max_excursion = 0.0;    // m, the farthest any vehicle got from its start
   double min_load_below = std::numeric_limits<double>::infinity();  // m, min z_load - z_vehicle
-  bool deterministic = false;        // the second run's log equals the first's
-  long allocations = -1;             // operator new calls in the step loop (-1: not counted)
-  bool outage_run = false;           // the world has a radio and the outage run was made
-  std::string outage_error;          // the outage run's failure, if any
+  bool deterministic = false;  // the second run's log equals the first's
+  long allocations = -1;       // operator new calls in the step loop (-1: not counted)
+  bool outage_run = false;     // the world has a radio and the outage run was made
+  std::string outage_error;    // the outage run's failure, if any
   bool outage_finite = true;
   double outage_max_excursion = 0.0;  // m
 };

@@ -2,9 +2,9 @@
 // per-vehicle sensors and navigation, and the radio network between the vehicles.
 #pragma once
 
-#include "slung/scenario/reader.hpp"
-#include "slung/platform/links.hpp"
 #include "slung/agent/vehicle_sensors.hpp"
+#include "slung/platform/links.hpp"
+#include "slung/scenario/reader.hpp"
 
 namespace slung::scenario {
 

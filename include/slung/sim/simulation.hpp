@@ -63,7 +63,7 @@ concept Plant = requires(P& p, const P& cp, int k, PlatformTruth& x, Inbox& ib, 
 };
 
 template <class P>
-  requires Plant<P>
+requires Plant<P>
 class Simulation {
  public:
   using Model = typename P::Model;

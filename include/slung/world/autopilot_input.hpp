@@ -8,8 +8,8 @@
 
 namespace slung {
 
-inline void autopilot_input(const AutopilotParams& ap, const MultirotorParams& mr, const Setpoint& s,
-                            const Quat& q_now, Vec3& F, AutopilotSetpoint& sp) {
+inline void autopilot_input(const AutopilotParams& ap, const MultirotorParams& mr,
+                            const Setpoint& s, const Quat& q_now, Vec3& F, AutopilotSetpoint& sp) {
   if (s.kind == Setpoint::Kind::kAttitudeThrust) {
     // The force the thrust gives at the desired attitude; the autopilot tracks the attitude.
     F = rotor_force(s.attitude, s.thrust);

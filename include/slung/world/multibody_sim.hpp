@@ -69,8 +69,8 @@ struct MultibodySimState {
   ActiveSet active;
   WindState wind;
   std::vector<AutopilotSetpoint> setpoint;
-  std::vector<Vec3> F_cmd;  // the force each autopilot was asked for (N, {n})
-  MbLoadCells cells;        // load cell at each multirotor
+  std::vector<Vec3> F_cmd;     // the force each autopilot was asked for (N, {n})
+  MbLoadCells cells;           // load cell at each multirotor
   std::vector<Vec3> acc_meas;  // IMU input: acceleration at the last sensor-grid tick
   std::vector<BatteryState> battery;
   double rk45_h = 1e-3;

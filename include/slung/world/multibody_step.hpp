@@ -36,10 +36,10 @@ int mb_step(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, ActiveSet& ac
 // cables snapping taut included (a load cell integrates them); the first sample is the
 // instantaneous force.
 struct MbLoadCells {
-  std::vector<int> body;      // the multirotor body of each cell
-  std::vector<Vec3> meas;     // last sample ({n}, N)
-  std::vector<Vec3> integral; // since the last sample (N s)
-  double time = 0.0;          // s integrated
+  std::vector<int> body;       // the multirotor body of each cell
+  std::vector<Vec3> meas;      // last sample ({n}, N)
+  std::vector<Vec3> integral;  // since the last sample (N s)
+  double time = 0.0;           // s integrated
 
   void init(const std::vector<int>& bodies) {
     body = bodies;

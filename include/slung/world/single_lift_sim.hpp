@@ -6,11 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <memory>
 
 #include "slung/agent/controller.hpp"
 #include "slung/dynamics/kane_single_lift.hpp"
