@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "count_allocations.hpp"
 #include "slung/control/controllers.hpp"
 #include "slung/control/net_recovery_controller.hpp"
 #include "slung/guidance/formation_path.hpp"
@@ -17,31 +18,6 @@
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/recovery_sim.hpp"
 #include "slung/world/single_lift_sim.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 using namespace slung;
 
@@ -72,14 +48,14 @@ SingleLiftModel full_model(AutopilotMode mode, IntegratorKind integ) {
 template <class Sim>
 void expect_no_allocation(Sim& sim) {
   std::vector<double> row(sim.columns().size());
-  const long before = g_allocs.load();
+  const long before = slung_test::allocations();
   Eigen::internal::set_is_malloc_allowed(false);
   while (!sim.done()) {
     if (sim.log_due()) sim.log_row(row.data());
     ASSERT_FALSE(sim.step().has_value());
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_EQ(slung_test::allocations() - before, 0);
 }
 
 }  // namespace
@@ -93,11 +69,11 @@ TEST(NoAllocation, ClosedLoopIdealRk45) {
   expect_no_allocation(sim);
 }
 TEST(NoAllocation, CounterSeesAllocations) {
-  const long before = g_allocs.load();
+  const long before = slung_test::allocations();
   // volatile: the pointer escapes, so the compiler may not elide the allocation pair.
   std::vector<double>* volatile v = new std::vector<double>(100);
   delete v;
-  EXPECT_GE(g_allocs.load() - before, 2);
+  EXPECT_GE(slung_test::allocations() - before, 2);
 }
 
 namespace {
@@ -255,7 +231,7 @@ TEST(NoAllocation, PlatformSensorsNetworkNavigation) {
   inbox.init(16);
   long delivered = 0, fixes = 0;
 
-  const long before = g_allocs.load();
+  const long before = slung_test::allocations();
   Eigen::internal::set_is_malloc_allowed(false);
   for (long k = 0; k < 20000; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -290,7 +266,7 @@ TEST(NoAllocation, PlatformSensorsNetworkNavigation) {
     }
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_EQ(slung_test::allocations() - before, 0);
   EXPECT_GT(delivered, 10000);
   EXPECT_EQ(fixes, 1998);
   EXPECT_GT(nav.updates(), 1990);

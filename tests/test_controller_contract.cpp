@@ -8,32 +8,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "count_allocations.hpp"
 #include "slung/io/contract.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 using namespace slung;
 
@@ -47,7 +23,7 @@ constexpr double kMaxExcursion = 30.0;
 void check(const scenario::ControllerType& t, const scenario::ContractCase& c) {
   SCOPED_TRACE(t.name + " on " + c.scenario);
   const io::ContractReport r =
-      io::run_contract(t.name, c, kDuration, [] { return g_allocs.load(); });
+      io::run_contract(t.name, c, kDuration, [] { return slung_test::allocations(); });
   std::printf(
       "[measured] contract %s on %s (%s): %s, finite %d, max |F|/T_max %.3f, excursion %.2f m, "
       "load below by >= %.2f m, deterministic %d, allocations %ld, 1 s outage: %s finite %d "

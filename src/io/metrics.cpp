@@ -93,6 +93,25 @@ static void nav_metrics(const Series& s, std::size_t n_uav, Metrics& out) {
 
 namespace {
 
+// Tracking of the logged reference ref.p, over the run and over its last 10 s.
+void tracking_metrics(const Series& s, Metrics& m) {
+  const auto& t = s["t"];
+  const std::size_t n = t.size();
+  const double t_end = t.back();
+  const Col3 p(s, "uav1.p"), ref(s, "ref.p");
+  std::vector<double> e, e_last;
+  double e_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = p.dist(i, ref, i);
+    e.push_back(d);
+    e_max = std::max(e_max, d);
+    if (t[i] >= t_end - 10.0) e_last.push_back(d);
+  }
+  m["tracking_error_rms_m"] = rms_of(e);
+  m["tracking_error_max_m"] = e_max;
+  m["hover_error_rms_last10s_m"] = rms_of(e_last);
+}
+
 // Any single-lift controller: tracking of its logged reference ref.p (when it logs one), and the
 // load's swing over the run and over its last 10 s.
 Metrics generic_single_lift_metrics(const Series& s) {
@@ -101,20 +120,7 @@ Metrics generic_single_lift_metrics(const Series& s) {
   const std::size_t n = t.size();
   const double t_end = t.back();
   const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
-  if (s.has("ref.p.x")) {
-    const Col3 p(s, "uav1.p"), ref(s, "ref.p");
-    std::vector<double> e, e_last;
-    double e_max = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double d = p.dist(i, ref, i);
-      e.push_back(d);
-      e_max = std::max(e_max, d);
-      if (t[i] >= t_end - 10.0) e_last.push_back(d);
-    }
-    m["tracking_error_rms_m"] = rms_of(e);
-    m["tracking_error_max_m"] = e_max;
-    m["hover_error_rms_last10s_m"] = rms_of(e_last);
-  }
+  if (s.has("ref.p.x")) tracking_metrics(s, m);
   double amax = 0, mph = 0, mth = 0, cnt = 0;
   for (std::size_t i = 0; i < n; ++i) {
     amax = std::max(amax, std::hypot(phi[i], theta[i]));
@@ -144,19 +150,10 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   const Col3 p(s, "uav1.p"), ref(s, "ref.p"), raw(s, "ref.raw.p"), raw_v(s, "ref.raw.v"),
       raw_a(s, "ref.raw.a"), raw_j(s, "ref.raw.j"), shaped(s, "ref.shaped.p"), acc(s, "uav1.a");
   const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
-  // Tracking of the commanded reference, over the run and over its last 10 s.
-  std::vector<double> e, e_last, e_raw;
-  double e_max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = p.dist(i, ref, i);
-    e.push_back(d);
-    e_max = std::max(e_max, d);
-    if (t[i] >= t_end - 10.0) e_last.push_back(d);
-    e_raw.push_back(p.dist(i, raw, i));
-  }
-  m["tracking_error_rms_m"] = rms_of(e);
-  m["tracking_error_max_m"] = e_max;
-  m["hover_error_rms_last10s_m"] = rms_of(e_last);
+  // Tracking of the commanded reference, and of the unshaped one.
+  tracking_metrics(s, m);
+  std::vector<double> e_raw;
+  for (std::size_t i = 0; i < n; ++i) e_raw.push_back(p.dist(i, raw, i));
   m["raw_reference_error_rms_m"] = rms_of(e_raw);
   // Limits actually reached by the unshaped reference, also as fractions of the limits.
   double vmax = 0, amax = 0, jmax = 0;

@@ -183,16 +183,10 @@ std::optional<std::string> MultibodyPlant::advance() {
   const MultibodyModel& m = model_.mb;
   const double dt = model_.rates.dt;
   // The active set (which rigid cables pull) is chosen at the start of the step and held.
-  loads(state_.t, state_.x, loads_);
-  mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
-  state_.cells.integrate(m, ws_, dt);
-  const auto f = [this](double t, const MbVector& x, MbVector& dx) { derivative(t, x, dx); };
-  const int snapped = mb_step(m, ws_, state_.x, state_.active, state_.t, dt, model_.integrator,
-                              model_.rk45, state_.rk45_h, state_.rk45_stats, buf_, f);
-  if (snapped > 0) {
-    state_.snaps += snapped;
-    state_.cells.add_impulses(m, ws_);
-  }
+  state_.snaps +=
+      mb_advance(m, ws_, loads_, dx_, buf_, state_.x, state_.active, state_.cells, state_.t, dt,
+                 model_.integrator, model_.rk45, state_.rk45_h, state_.rk45_stats,
+                 [this](double t, const MbVector& x, MbLoads& out) { loads(t, x, out); });
   wind_advance(model_.wind, state_.wind, dt);
   ++state_.tick;
   state_.t = static_cast<double>(state_.tick) * dt;

@@ -319,14 +319,10 @@ void RecoveryPlant::end_control() {
 std::optional<std::string> RecoveryPlant::advance() {
   const MultibodyModel& m = model_.mb;
   const double dt = model_.rates.dt;
-  loads(state_.t, state_.x, loads_);
-  mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, true);
-  state_.cells.integrate(m, ws_, dt);
   const Vec3 W = wind_velocity(model_.wind, state_.wind, state_.t);
-  const auto f = [this](double t, const MbVector& x, MbVector& dx) { derivative(t, x, dx); };
-  const int snapped = mb_step(m, ws_, state_.x, state_.active, state_.t, dt, model_.integrator,
-                              model_.rk45, state_.rk45_h, state_.rk45_stats, buf_, f);
-  if (snapped > 0) state_.cells.add_impulses(m, ws_);
+  mb_advance(m, ws_, loads_, dx_, buf_, state_.x, state_.active, state_.cells, state_.t, dt,
+             model_.integrator, model_.rk45, state_.rk45_h, state_.rk45_stats,
+             [this](double t, const MbVector& x, MbLoads& out) { loads(t, x, out); });
   if (!state_.caught) {
     fixed_wing_step(model_.fw_params, state_.fw, state_.fw_cmd, W, dt);
     mb_set_body(m, state_.x, model_.fw, state_.fw.p, fixed_wing_ground_velocity(state_.fw, W));

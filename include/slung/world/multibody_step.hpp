@@ -32,6 +32,27 @@ int mb_step(const MultibodyModel& m, MbWorkspace& ws, MbVector& x, ActiveSet& ac
   return mb_resolve_taut(m, ws, x, active);
 }
 
+// One physics step of a multibody world: the applied loads and the dynamics at the start of the
+// step (which fixes the active set for the step), the load cells integrating those tensions,
+// mb_step, and the impulses of the cables that snapped taut into the load cells. loads_fn(t, x,
+// MbLoads&) fills the applied loads. Returns how many cables snapped.
+template <class Cells, class L>
+int mb_advance(const MultibodyModel& m, MbWorkspace& ws, MbLoads& loads, MbVector& dx,
+               RkBuffers<MbVector>& buf, MbVector& x, ActiveSet& active, Cells& cells, double t,
+               double dt, IntegratorKind kind, const Rk45Options& opt, double& rk45_h,
+               Rk45Stats& stats, L&& loads_fn) {
+  loads_fn(t, x, loads);
+  mb_derivative(m, ws, x, loads, dx, active, true);
+  cells.integrate(m, ws, dt);
+  const auto f = [&](double tt, const MbVector& xx, MbVector& d) {
+    loads_fn(tt, xx, loads);
+    mb_derivative(m, ws, xx, loads, d, active, false);
+  };
+  const int snapped = mb_step(m, ws, x, active, t, dt, kind, opt, rk45_h, stats, buf, f);
+  if (snapped > 0) cells.add_impulses(m, ws);
+  return snapped;
+}
+
 // The load cell of each multirotor: the mean cable force over its sample period, impulses of
 // cables snapping taut included (a load cell integrates them); the first sample is the
 // instantaneous force.
