@@ -426,7 +426,7 @@ const nDamped = keptRows(logDamped.rows).rows;
   await page.close();
 }
 
-// Chapter 8: net recovery, real `model: recovery` runs (src/core/recovery_sim.cpp).
+// Chapter 8: net recovery, real `model: recovery` runs (src/world/recovery_sim.cpp).
 const sub = (a, b) => ({ x: a.x - b.x, y: a.y - b.y, z: a.z - b.z });
 const dot = (a, b) => a.x * b.x + a.y * b.y + a.z * b.z;
 const crossP = (a, b) => ({ x: a.y * b.z - a.z * b.y, y: a.z * b.x - a.x * b.z,

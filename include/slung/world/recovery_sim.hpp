@@ -92,7 +92,7 @@ struct RecoverySimModel {
 
   // Platform.
   std::array<GnssParams, 2> uav_gnss;
-  // Each multirotor's agent (sim/agent.hpp): IMU, telemetry, navigation (fused by default) on
+  // Each multirotor's agent (agent/agent.hpp): IMU, telemetry, navigation (fused by default) on
   // top of its receiver uav_gnss[k]; the load cells are the sim's mean cable force.
   VehicleSensorParams uav_sensors;
   NetworkParams network;  // nodes 0: fw, 1: uav1, 2: uav2
