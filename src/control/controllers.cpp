@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "slung/guidance/formation_path.hpp"
+#include "slung/sim/row_writer.hpp"
 
 namespace slung {
 
@@ -11,12 +12,6 @@ namespace {
 
 void vec_names(std::vector<std::string>& c, const std::string& n) {
   for (const char* k : {".x", ".y", ".z"}) c.push_back(n + k);
-}
-
-void put(double* out, int& i, const Vec3& v) {
-  out[i++] = v.x();
-  out[i++] = v.y();
-  out[i++] = v.z();
 }
 
 }  // namespace
@@ -110,22 +105,22 @@ void BacksteppingController::signal_names(std::vector<std::string>& c) const {
 
 void BacksteppingController::signals(const VehicleMeasurement&, double, double* out) const {
   const Ch3ControllerState& c = s_;
-  int i = 0;
-  put(out, i, c.xi.head<3>());
-  put(out, i, c.xi.segment<3>(3));
-  put(out, i, c.xi.tail<3>());
-  put(out, i, c.xi_raw.head<3>());
-  put(out, i, c.xi_raw.segment<3>(3));
-  put(out, i, c.xi_raw.tail<3>());
-  put(out, i, c.ref_j);
-  put(out, i, c.xi_I.head<3>());
-  put(out, i, c.gain * c.xi_D.head<3>());
-  put(out, i, c.x_d);
-  put(out, i, c.bs.w_hat);
-  put(out, i, c.bs.z1);
-  out[i++] = c.bs.alpha45.x();
-  out[i++] = c.bs.alpha45.y();
-  out[i++] = c.gain;
+  RowWriter w(out);
+  w.put(c.xi.head<3>());
+  w.put(c.xi.segment<3>(3));
+  w.put(c.xi.tail<3>());
+  w.put(c.xi_raw.head<3>());
+  w.put(c.xi_raw.segment<3>(3));
+  w.put(c.xi_raw.tail<3>());
+  w.put(c.ref_j);
+  w.put(c.xi_I.head<3>());
+  w.put(c.gain * c.xi_D.head<3>());
+  w.put(c.x_d);
+  w.put(c.bs.w_hat);
+  w.put(c.bs.z1);
+  w.put(c.bs.alpha45.x());
+  w.put(c.bs.alpha45.y());
+  w.put(c.gain);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -185,11 +180,11 @@ void KinematicController::signal_names(std::vector<std::string>& c) const {
 }
 
 void KinematicController::signals(const VehicleMeasurement&, double, double* out) const {
-  int i = 0;
-  out[i++] = s_.mu_err;
-  out[i++] = s_.l_err;
-  out[i++] = s_.transporting ? 1.0 : 0.0;
-  put(out, i, s_.v_d);
+  RowWriter w(out);
+  w.put(s_.mu_err);
+  w.put(s_.l_err);
+  w.put(s_.transporting ? 1.0 : 0.0);
+  w.put(s_.v_d);
 }
 
 namespace {
@@ -207,11 +202,11 @@ class WireAngleMonitor final : public Monitor {
   }
   void values(const TeamTruth& tt, const std::vector<const Controller*>&,
               double* out) const override {
-    int i = 0;
+    RowWriter w(out);
     for (int k = 0; k < n_; ++k) {
-      const WireAngles w = wire_angles(tt.p[k] - tt.load_p);
-      out[i++] = w.mu;
-      out[i++] = w.l;
+      const WireAngles a = wire_angles(tt.p[k] - tt.load_p);
+      w.put(a.mu);
+      w.put(a.l);
     }
   }
 
@@ -284,13 +279,13 @@ void PassivityController::signal_names(std::vector<std::string>& c) const {
 }
 
 void PassivityController::signals(const VehicleMeasurement&, double, double* out) const {
-  int i = 0;
-  put(out, i, p_.design == 1 ? s_.delta : s_.theta_hat);
-  put(out, i, s_.u);
-  put(out, i, s_.xi);
+  RowWriter w(out);
+  w.put(p_.design == 1 ? s_.delta : s_.theta_hat);
+  w.put(s_.u);
+  w.put(s_.xi);
   if (context().index == 0) {
-    put(out, i, mission_.v);
-    put(out, i, mission_.v_dot);
+    w.put(mission_.v);
+    w.put(mission_.v_dot);
   }
 }
 
@@ -309,11 +304,11 @@ class LinkMonitor final : public Monitor {
   }
   void values(const TeamTruth& tt, const std::vector<const Controller*>&,
               double* out) const override {
-    int i = 0;
+    RowWriter w(out);
     for (std::size_t e = 0; e < edges_.size(); ++e) {
       const Vec3 z = tt.p[edges_[e].first] - tt.p[edges_[e].second];
-      out[i++] = (z - z_d_[e]).norm();
-      out[i++] = z.norm();
+      w.put((z - z_d_[e]).norm());
+      w.put(z.norm());
     }
   }
 
@@ -391,10 +386,10 @@ void PathFollowingController::signal_names(std::vector<std::string>& c) const {
 }
 
 void PathFollowingController::signals(const VehicleMeasurement&, double, double* out) const {
-  int i = 0;
+  RowWriter w(out);
   for (double d : {s_.gamma, s_.gamma_dot, s_.v_L, s_.eta, s_.v_tilde, s_.z1.norm(), s_.z_psi})
-    out[i++] = d;
-  put(out, i, s_.p_d);
+    w.put(d);
+  w.put(s_.p_d);
 }
 
 namespace {
@@ -416,11 +411,11 @@ class PathReferenceMonitor final : public Monitor {
       g_mean += static_cast<const PathFollowingController*>(c)->state().gamma /
                 static_cast<double>(team.size());
     const FormationPathPoint ref = formation_path(path_, -1, g_mean);
-    int i = 0;
-    put(out, i, ref.p);
-    put(out, i, Vec3(ref.p_g * ref.speed.v));
-    out[i++] = g_mean;
-    out[i++] = ref.speed.v;
+    RowWriter w(out);
+    w.put(ref.p);
+    w.put(Vec3(ref.p_g * ref.speed.v));
+    w.put(g_mean);
+    w.put(ref.speed.v);
   }
 
  private:

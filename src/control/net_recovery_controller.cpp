@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slung/sim/row_writer.hpp"
+
 namespace slung {
 
 // ---------------------------------------------------------------------------------------------
@@ -213,27 +215,22 @@ void NetRecoveryController::signal_names(std::vector<std::string>& c) const {
 }
 
 void NetRecoveryController::signals(const VehicleMeasurement& now, double t, double* out) const {
-  int i = 0;
-  const auto put = [&](const Vec3& v) {
-    out[i++] = v.x();
-    out[i++] = v.y();
-    out[i++] = v.z();
-  };
-  put(pv_.theta_hat);
-  put(pv_.u);
-  put(pv_.xi);
-  put(p_est_);
-  out[i++] = now.gnss_valid && now.fix == GnssFix::kLost ? 0.0 : 1.0;
-  out[i++] = t - last_rx_;
+  RowWriter w(out);
+  w.put(pv_.theta_hat);
+  w.put(pv_.u);
+  w.put(pv_.xi);
+  w.put(p_est_);
+  w.put(now.gnss_valid && now.fix == GnssFix::kLost ? 0.0 : 1.0);
+  w.put(t - last_rx_);
   if (!coordinating()) return;
-  put(runway_to_ned(p_.runway, Vec3(c_.x_ref, c_.gen.x.x(), c_.gen.x.y())));
-  put(c_.mission.v);
-  put(c_.mission.a);
-  out[i++] = c_.gen.x.x();
-  out[i++] = c_.gen.x.y();
-  out[i++] = c_.x_ref;
-  out[i++] = static_cast<double>(c_.sup.mode);
-  out[i++] = static_cast<double>(c_.sup_out.gain);
+  w.put(runway_to_ned(p_.runway, Vec3(c_.x_ref, c_.gen.x.x(), c_.gen.x.y())));
+  w.put(c_.mission.v);
+  w.put(c_.mission.a);
+  w.put(c_.gen.x.x());
+  w.put(c_.gen.x.y());
+  w.put(c_.x_ref);
+  w.put(static_cast<double>(c_.sup.mode));
+  w.put(static_cast<double>(c_.sup_out.gain));
 }
 
 }  // namespace slung

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "slung/sim/row_writer.hpp"
 #include "slung/world/autopilot_input.hpp"
 
 namespace slung {
@@ -231,50 +232,45 @@ int MultibodyPlant::log_row(double* row) {
   loads(state_.t, state_.x, loads_);
   mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, false);
   const Vec3 W = wind_velocity(model_.wind, state_.wind, state_.t);
-  int i = 0;
-  const auto put = [&](const Vec3& v) {
-    row[i++] = v.x();
-    row[i++] = v.y();
-    row[i++] = v.z();
-  };
-  row[i++] = state_.t;
+  RowWriter w(row);
+  w.put(state_.t);
   for (std::size_t k = 0; k < model_.uavs.size(); ++k) {
     const MbUav& u = model_.uavs[k];
     const Vec3 v = mb_velocity(m, state_.x, u.body);
-    put(mb_position(m, state_.x, u.body));
-    put(v);
-    put(ws_.acc.segment<3>(m.v_off[u.body]));
-    put(euler_zyx(mb_attitude(m, state_.x, u.body).toRotationMatrix()));
-    put(mb_body_rate(m, state_.x, u.body));
+    w.put(mb_position(m, state_.x, u.body));
+    w.put(v);
+    w.put(ws_.acc.segment<3>(m.v_off[u.body]));
+    w.put(euler_zyx(mb_attitude(m, state_.x, u.body).toRotationMatrix()));
+    w.put(mb_body_rate(m, state_.x, u.body));
     const Quat q = mb_attitude(m, state_.x, u.body);
-    put(u.autopilot.mode == AutopilotMode::kIdealForce
-            ? state_.F_cmd[k]
-            : rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q)));
-    put(state_.F_cmd[k]);
-    put(drag_force(u.params.drag, W - v));
-    put(state_.cells.meas[k]);
+    w.put(u.autopilot.mode == AutopilotMode::kIdealForce
+              ? state_.F_cmd[k]
+              : rotor_force(q, autopilot_thrust(u.params, state_.setpoint[k], q)));
+    w.put(state_.F_cmd[k]);
+    w.put(drag_force(u.params.drag, W - v));
+    w.put(state_.cells.meas[k]);
   }
   if (model_.load >= 0) {
     const Vec3 v = mb_velocity(m, state_.x, model_.load);
-    put(mb_position(m, state_.x, model_.load));
-    put(v);
-    put(ws_.acc.segment<3>(m.v_off[model_.load]));
-    put(drag_force(model_.load_drag, W - v));
+    w.put(mb_position(m, state_.x, model_.load));
+    w.put(v);
+    w.put(ws_.acc.segment<3>(m.v_off[model_.load]));
+    w.put(drag_force(model_.load_drag, W - v));
     if (m.bodies[model_.load].kind == BodyKind::kRigid)
-      put(euler_zyx(mb_attitude(m, state_.x, model_.load).toRotationMatrix()));
+      w.put(euler_zyx(mb_attitude(m, state_.x, model_.load).toRotationMatrix()));
   }
   for (std::size_t c = 0; c < m.cables.size(); ++c) {
     const CableInfo& ci = ws_.cable[c];
-    row[i++] = ci.tension;
-    row[i++] = ci.length;
-    row[i++] = ci.active ? 1.0 : 0.0;
-    put(ci.end_a);
-    put(ci.end_b);
+    w.put(ci.tension);
+    w.put(ci.length);
+    w.put(ci.active ? 1.0 : 0.0);
+    w.put(ci.end_a);
+    w.put(ci.end_b);
   }
-  put(W);
-  row[i++] = mb_energy(m, state_.x);
-  for (std::size_t k = 0; k < model_.uavs.size(); ++k) row[i++] = state_.battery[k].soc;
-  return i;
+  w.put(W);
+  w.put(mb_energy(m, state_.x));
+  for (std::size_t k = 0; k < model_.uavs.size(); ++k) w.put(state_.battery[k].soc);
+  return w.count();
 }
 
 void MultibodyPlant::team_truth(TeamTruth& tt) {

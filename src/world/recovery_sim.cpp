@@ -5,6 +5,7 @@
 #include <limits>
 #include <string_view>
 
+#include "slung/sim/row_writer.hpp"
 #include "slung/world/autopilot_input.hpp"
 
 namespace slung {
@@ -435,77 +436,72 @@ int RecoveryPlant::log_row(double* row) {
   mb_derivative(m, ws_, state_.x, loads_, dx_, state_.active, false);
   const Vec3 W = wind_velocity(model_.wind, state_.wind, state_.t);
   const VirtualRunway& rw = model_.runway;
-  int i = 0;
-  const auto put = [&](const Vec3& v) {
-    row[i++] = v.x();
-    row[i++] = v.y();
-    row[i++] = v.z();
-  };
-  row[i++] = state_.t;
+  RowWriter w(row);
+  w.put(state_.t);
   for (int k = 0; k < 2; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const MbUav& u = model_.uavs[ku];
     const Vec3 v = mb_velocity(m, state_.x, k);
     const Quat q = mb_attitude(m, state_.x, k);
-    put(mb_position(m, state_.x, k));
-    put(v);
-    put(ws_.acc.segment<3>(m.v_off[static_cast<std::size_t>(k)]));
-    put(euler_zyx(q.toRotationMatrix()));
-    put(mb_body_rate(m, state_.x, k));
-    put(u.autopilot.mode == AutopilotMode::kIdealForce
-            ? state_.F_cmd[ku]
-            : rotor_force(q, autopilot_thrust(u.params, state_.setpoint[ku], q)));
-    put(state_.F_cmd[ku]);
-    put(drag_force(u.params.drag, W - v));
-    put(state_.cells.meas[ku]);
-    row[i++] = state_.cells.meas[ku].norm() / m.g;
-    row[i++] = state_.battery[ku].soc;
+    w.put(mb_position(m, state_.x, k));
+    w.put(v);
+    w.put(ws_.acc.segment<3>(m.v_off[static_cast<std::size_t>(k)]));
+    w.put(euler_zyx(q.toRotationMatrix()));
+    w.put(mb_body_rate(m, state_.x, k));
+    w.put(u.autopilot.mode == AutopilotMode::kIdealForce
+              ? state_.F_cmd[ku]
+              : rotor_force(q, autopilot_thrust(u.params, state_.setpoint[ku], q)));
+    w.put(state_.F_cmd[ku]);
+    w.put(drag_force(u.params.drag, W - v));
+    w.put(state_.cells.meas[ku]);
+    w.put(state_.cells.meas[ku].norm() / m.g);
+    w.put(state_.battery[ku].soc);
   }
   const int n = model_.net;
   const Vec3 pn = mb_position(m, state_.x, n), vn = mb_velocity(m, state_.x, n);
-  put(pn);
-  put(vn);
-  put(ws_.acc.segment<3>(m.v_off[static_cast<std::size_t>(n)]));
-  put(euler_zyx(mb_attitude(m, state_.x, n).toRotationMatrix()));
+  w.put(pn);
+  w.put(vn);
+  w.put(ws_.acc.segment<3>(m.v_off[static_cast<std::size_t>(n)]));
+  w.put(euler_zyx(mb_attitude(m, state_.x, n).toRotationMatrix()));
   Vec3 f_ext = drag_force(model_.net_drag, W - vn) + ground_force(model_, pn, vn);
   for (const RecoveryFault& f : model_.faults)
     if (f.kind == RecoveryFaultKind::kOverweight && state_.t >= f.t && state_.t < f.t + f.duration)
       f_ext += f.force;
-  put(f_ext);
+  w.put(f_ext);
   const Vec3 Fc = catch_force(state_.x);
-  put(-Fc);
+  w.put(-Fc);
   const Vec3 pf = fw_position(), vf = fw_velocity();
-  put(pf);
-  put(vf);
+  w.put(pf);
+  w.put(vf);
   if (state_.caught) {
     const Vec3 va = vf - W;
-    row[i++] = va.norm();
-    put(Vec3(0.0, std::atan2(-vf.z(), vf.head<2>().norm()), std::atan2(vf.y(), vf.x())));
+    w.put(va.norm());
+    w.put(Vec3(0.0, std::atan2(-vf.z(), vf.head<2>().norm()), std::atan2(vf.y(), vf.x())));
   } else {
-    row[i++] = state_.fw.airspeed;
-    put(Vec3(state_.fw.phi, state_.fw.gamma, state_.fw.chi));
+    w.put(state_.fw.airspeed);
+    w.put(Vec3(state_.fw.phi, state_.fw.gamma, state_.fw.chi));
   }
-  row[i++] = state_.caught ? 1.0 : 0.0;
-  row[i++] = model_.catch_stiffness > 0 ? Fc.norm() / model_.catch_stiffness : 0.0;
+  w.put(state_.caught ? 1.0 : 0.0);
+  w.put(model_.catch_stiffness > 0 ? Fc.norm() / model_.catch_stiffness : 0.0);
   for (std::size_t c = 0; c < 2; ++c) {
     const CableInfo& ci = ws_.cable[c];
-    row[i++] = ci.tension;
-    row[i++] = ci.length;
-    row[i++] = ci.active ? 1.0 : 0.0;
-    put(ci.end_a);
-    put(ci.end_b);
+    w.put(ci.tension);
+    w.put(ci.length);
+    w.put(ci.active ? 1.0 : 0.0);
+    w.put(ci.end_a);
+    w.put(ci.end_b);
   }
   const Vec3 fpp = runway_from_ned(rw, pf), npp = runway_from_ned(rw, pn);
-  row[i++] = fpp.y();
-  row[i++] = fpp.z();
-  row[i++] = fpp.x();
-  row[i++] = npp.y();
-  row[i++] = npp.z();
-  row[i++] = npp.x();
+  w.put(fpp.y());
+  w.put(fpp.z());
+  w.put(fpp.x());
+  w.put(npp.y());
+  w.put(npp.z());
+  w.put(npp.x());
   const ImpactPrediction ip = predict_impact(rw, pf, vf, model_.gate);
-  row[i++] = std::isfinite(ip.time_to_impact) ? std::clamp(ip.time_to_impact, -1e3, 1e3) : 1e3;
-  put(W);
-  return i;
+  w.put(std::isfinite(ip.time_to_impact) ? std::clamp(ip.time_to_impact, -1e3, 1e3) : 1e3);
+  w.put(W);
+  return w.count();
 }
 
 }  // namespace slung

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slung/sim/row_writer.hpp"
 #include "slung/world/autopilot_input.hpp"
 
 namespace slung {
@@ -202,30 +203,25 @@ void SingleLiftPlant::columns(std::vector<std::string>& c) const {
 
 int SingleLiftPlant::log_row(double* row) const {
   const SingleLiftOutputs o = outputs();
-  int i = 0;
-  const auto put = [&](const Vec3& v) {
-    row[i++] = v.x();
-    row[i++] = v.y();
-    row[i++] = v.z();
-  };
-  row[i++] = state_.t;
-  put(o.p);
-  put(o.v);
-  put(o.a);
-  put(o.att);
-  put(o.thrust);
-  put(state_.F_cmd);
-  put(o.f_ext_uav);
-  put(o.p_L);
-  put(o.v_L);
-  put(o.a_L);
-  put(o.f_ext_load);
-  for (double d : {o.phi_L, o.theta_L, o.dphi_L, o.dtheta_L, o.tension, o.length}) row[i++] = d;
-  put(o.p);
-  put(o.p_L);
-  put(o.wind);
-  row[i++] = state_.battery.soc;
-  return i;
+  RowWriter w(row);
+  w.put(state_.t);
+  w.put(o.p);
+  w.put(o.v);
+  w.put(o.a);
+  w.put(o.att);
+  w.put(o.thrust);
+  w.put(state_.F_cmd);
+  w.put(o.f_ext_uav);
+  w.put(o.p_L);
+  w.put(o.v_L);
+  w.put(o.a_L);
+  w.put(o.f_ext_load);
+  for (double d : {o.phi_L, o.theta_L, o.dphi_L, o.dtheta_L, o.tension, o.length}) w.put(d);
+  w.put(o.p);
+  w.put(o.p_L);
+  w.put(o.wind);
+  w.put(state_.battery.soc);
+  return w.count();
 }
 
 }  // namespace slung
