@@ -1,9 +1,16 @@
 // Seeded Monte-Carlo sweeps of one scenario: N runs with seeds first_seed .. first_seed + N - 1
 // (the seed changes gusts/turbulence, the fixed-wing's GPS error, sensor noise), in parallel on
 // J std::thread workers; results are stored by seed index, so the output does not depend on J.
+//
+// A sweep can be cut into K shards (one per cluster job, docs/cluster.md): shard I of K runs the
+// seed indices [floor((I-1)N/K), floor(I N/K)); merge_sweeps() joins the shards' sweep.json into
+// the one the unsharded sweep writes. run_sweep_seed(), tally() and the per-run JSON are the
+// pieces for front ends that gather runs themselves.
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +24,8 @@ struct SweepOptions {
   std::string out_dir;     // DIR/sweep.json (empty: nothing written)
   bool keep_runs = false;  // also write every run's folder DIR/seed_NNNN
   bool progress = false;   // progress on stderr when it is a terminal
+  int shard_index = 1;     // run only shard shard_index (1-based) of shard_count
+  int shard_count = 1;
 };
 
 struct SweepRun {
@@ -40,16 +49,66 @@ struct SweepResult {
   double wilson_low = 0.0, wilson_high = 0.0;  // 95 % Wilson score interval
   double wall_time_s = 0.0;
   int jobs = 1;
+  // What was asked for: the --set overrides and the shard (1 of 1 when unsharded) of the
+  // seeds_total seeds from first_seed.
+  std::vector<std::string> overrides;
+  int shard_index = 1, shard_count = 1;
+  int seeds_total = 0;
+  std::uint64_t first_seed = 1;
 };
 
 // Wilson score interval for k successes in n trials (z = 1.96: 95 %).
 std::pair<double, double> wilson_interval(int k, int n, double z = 1.96);
 
-// Runs the sweep (throws ScenarioError on bad input, before any run starts).
+// The seed indices [first, second) of shard index (1-based) of count over n seeds:
+// [floor((index-1) n / count), floor(index n / count)). Throws std::invalid_argument unless
+// 1 <= index <= count.
+std::pair<int, int> shard_range(int n, int index, int count);
+
+// "I/K" (as in --shard $SLURM_ARRAY_TASK_ID/K) -> {I, K}; throws std::invalid_argument with a
+// one-line message unless it is two decimal numbers with 1 <= I <= K.
+std::pair<int, int> parse_shard(const std::string& text);
+
+// One seed of a sweep, as one worker runs it: loads the scenario with that seed, runs it
+// (writing out_dir/seed_NNNN only when keep_run and out_dir is not empty) and fills the SweepRun;
+// an exception becomes ok = false with its message in error.
+SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>& overrides,
+                        std::uint64_t seed, bool keep_run = false, const std::string& out_dir = "");
+
+// Recomputes r.successes, r.success_rate and the Wilson interval from r.runs.
+void tally(SweepResult& r);
+
+// Runs the sweep, or its shard (throws ScenarioError on bad input and std::invalid_argument on
+// a bad shard, before any run starts); writes out_dir/sweep.json when out_dir is not empty.
 SweepResult run_sweep(const std::string& file, const std::vector<std::string>& overrides,
                       const SweepOptions& opt);
 
-// sweep.json text.
+// One per_run entry of sweep.json, and back: sweep_run_from_json(sweep_run_json(x)) == x (a null
+// miss_distance_m / catch_edge_distance_m reads back as -1 / 0, a null tension or time as NaN).
+// sweep_run_from_json throws nlohmann::json::exception on a missing key or a wrong type.
+nlohmann::json sweep_run_json(const SweepRun& x);
+SweepRun sweep_run_from_json(const nlohmann::json& j);
+
+// sweep.json, as an object and as text; and back (throws nlohmann::json::exception when a key
+// is missing or has the wrong type; a sweep.json without shard/overrides reads as 1 of 1, none).
+nlohmann::json sweep_json_object(const SweepResult& r);
 std::string sweep_json(const SweepResult& r);
+SweepResult sweep_from_json(const nlohmann::json& j);
+
+// Writes dir/sweep.json (creating dir) under a temporary name renamed into place; throws
+// std::runtime_error naming the file when it cannot.
+void write_sweep_json(const SweepResult& r, const std::string& dir);
+
+// What merge_sweeps() refuses, in one line naming the folders or shards.
+class MergeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads every dirs[k]/sweep.json and joins the shards of one sweep: same scenario, overrides,
+// shard count, seeds_total and first_seed; each shard 1..K exactly once; no seed twice; each
+// shard holding its slice. The result is the unsharded sweep's (runs in seed order, tallied
+// again, 1 of 1) with wall_time_s the shards' sum and jobs their maximum. Throws MergeError.
+SweepResult merge_sweeps(const std::vector<std::string>& dirs);
 
 }  // namespace slung::io
