@@ -1,10 +1,12 @@
-// slung command line: run, validate and list scenarios, seeded sweeps, and report on run folders.
+// slung command line: run, validate and list scenarios, seeded sweeps (sharded, merged), and
+// report on run folders.
 // Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 
 #include "slung/io/run.hpp"
 #include "slung/io/sweep.hpp"
@@ -60,11 +62,41 @@ int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
   const auto res = slung::io::run_sweep(resolve_scenario(file), sets, opt);
   int failed = 0;
   for (const auto& r : res.runs) failed += r.ok ? 0 : 1;
+  std::string shard;
+  if (res.shard_count > 1) {
+    const auto first = res.runs.empty() ? 0 : res.runs.front().seed,
+               last = res.runs.empty() ? 0 : res.runs.back().seed;
+    const std::string seeds = res.runs.empty()       ? "no seeds"
+                              : res.runs.size() == 1 ? fmt::format("seed {}", first)
+                                                     : fmt::format("seeds {}-{}", first, last);
+    shard = fmt::format(" (shard {}/{}: {} of {})", res.shard_index, res.shard_count, seeds,
+                        res.seeds_total);
+  }
   fmt::print(
-      "wrote {}/sweep.json: {} runs, {} successes ({:.1f} %, 95 % Wilson interval {:.1f}-{:.1f} "
-      "%), {} failed, {:.1f} s on {} workers\n",
-      opt.out_dir, res.runs.size(), res.successes, 100 * res.success_rate, 100 * res.wilson_low,
-      100 * res.wilson_high, failed, res.wall_time_s, res.jobs);
+      "wrote {}/sweep.json{}: {} runs, {} successes ({:.1f} %, 95 % Wilson interval "
+      "{:.1f}-{:.1f} %), {} failed, {:.1f} s on {} workers\n",
+      opt.out_dir, shard, res.runs.size(), res.successes, 100 * res.success_rate,
+      100 * res.wilson_low, 100 * res.wilson_high, failed, res.wall_time_s, res.jobs);
+  return failed > 0 ? 1 : 0;
+}
+
+// The shards' sweep.json -> OUT/sweep.json, as the unsharded sweep writes it.
+int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
+  slung::io::SweepResult res;
+  try {
+    res = slung::io::merge_sweeps(dirs);
+  } catch (const slung::io::MergeError& e) {
+    fmt::print(stderr, "slung: merge: {}\n", e.what());
+    return 2;
+  }
+  slung::io::write_sweep_json(res, out);
+  int failed = 0;
+  for (const auto& r : res.runs) failed += r.ok ? 0 : 1;
+  fmt::print(
+      "wrote {}/sweep.json: {} runs from {} shards, {} successes ({:.1f} %, 95 % Wilson interval "
+      "{:.1f}-{:.1f} %), {} failed\n",
+      out, res.runs.size(), dirs.size(), res.successes, 100 * res.success_rate,
+      100 * res.wilson_low, 100 * res.wilson_high, failed);
   return failed > 0 ? 1 : 0;
 }
 
@@ -134,6 +166,17 @@ int main(int argc, char** argv) {
   swp->add_option("--out", sweep_out, "Output folder")->required();
   swp->add_flag("--keep-runs", sweep_opt.keep_runs, "Also write every run's folder (seed_NNNN)");
   swp->add_option("--set", sets, "Override a scenario key (repeatable)");
+  std::string shard;
+  swp->add_option("--shard", shard,
+                  "Run only shard I of K (I/K, e.g. $SLURM_ARRAY_TASK_ID/8): seed indices "
+                  "[floor((I-1)N/K), floor(IN/K)); join the shards with 'slung merge'");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  CLI::App* mrg = app.add_subcommand(
+      "merge", "Join the sweep.json of the shards of one sweep (--shard I/K) into OUT/sweep.json");
+  mrg->add_option("DIR", merge_dirs, "Shard folders, each with a sweep.json")->required();
+  mrg->add_option("--out", merge_out, "Output folder")->required();
 
   std::vector<std::string> report_dirs;
   std::string report_out;
@@ -156,8 +199,17 @@ int main(int argc, char** argv) {
     if (rep->parsed()) return cmd_report(report_dirs, report_out);
     if (swp->parsed()) {
       sweep_opt.out_dir = sweep_out;
+      if (!shard.empty()) {
+        try {
+          std::tie(sweep_opt.shard_index, sweep_opt.shard_count) = slung::io::parse_shard(shard);
+        } catch (const std::invalid_argument& e) {
+          fmt::print(stderr, "slung: sweep: {}\n", e.what());
+          return 2;
+        }
+      }
       return cmd_sweep(file, sets, sweep_opt);
     }
+    if (mrg->parsed()) return cmd_merge(merge_dirs, merge_out);
     if (ctls->parsed()) {
       for (const slung::scenario::ControllerType& t : slung::scenario::controller_types()) {
         std::string fam;
