@@ -100,7 +100,7 @@ done
 [ ! -e "$TMP/sweep_bad" ] || bad "a bad --shard created the output folder"
 msg=$("$SLUNG" merge "$TMP/sweep_shard_1" "$TMP/sweep_shard_2" --out "$TMP/merge_bad" 2>&1); code=$?
 [ $code -eq 2 ] || bad "merge with a missing shard exited $code, expected 2"
-[ "$msg" = "slung: merge: missing shard 3/3 (have 1/3, 2/3)" ] || bad "missing shard message: $msg"
+[ "$msg" = "slung: merge: missing shards 3/3 (have 1/3, 2/3)" ] || bad "missing shard message: $msg"
 msg=$("$SLUNG" merge "$TMP/sweep_shard_1" "$TMP/sweep_shard_2" "$TMP/sweep_shard_2" "$TMP/sweep_shard_3" \
   --out "$TMP/merge_bad" 2>&1); code=$?
 [ $code -eq 2 ] || bad "merge with a shard twice exited $code, expected 2"

@@ -264,7 +264,7 @@ TEST(SweepShard, MergeRefusesShardsThatDoNotBelongTogether) {
   EXPECT_EQ(merge_error({a, b, c}), "");
   EXPECT_EQ(io::merge_sweeps({c, b, a}).runs.size(), 10u);
   EXPECT_EQ(merge_error({a, b, b2, c}), "shard 2/3 given twice (" + b + ", " + b2 + ")");
-  EXPECT_EQ(merge_error({a, b}), "missing shard 3/3 (have 1/3, 2/3)");
+  EXPECT_EQ(merge_error({a, b}), "missing shards 3/3 (have 1/3, 2/3)");
   EXPECT_EQ(merge_error({b}), "missing shards 1/3, 3/3 (have 2/3)");
   // Overlapping seeds: a shard 3/3 that also holds seed 6 (shard 2/3's last, 4-6).
   io::SweepResult over = fake_shard(3, 3, 10);

@@ -344,9 +344,7 @@ SweepResult merge_sweeps(const std::vector<std::string>& dirs) {
       std::string& to = by_index.count(i) ? have : missing;
       to += (to.empty() ? "" : ", ") + shard_name(i, count);
     }
-    throw MergeError(fmt::format("missing shard{} {} (have {})",
-                                 count - static_cast<int>(by_index.size()) == 1 ? "" : "s", missing,
-                                 have));
+    throw MergeError(fmt::format("missing shards {} (have {})", missing, have));
   }
   // No seed twice, and every shard holding exactly its slice.
   std::map<std::uint64_t, std::size_t> seen;
