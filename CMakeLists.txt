@@ -12,6 +12,10 @@ option(SLUNG_WERROR "Treat warnings as errors" OFF)
 option(SLUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLUNG_BUILD_TESTS "Build the test suite" ON)
 option(SLUNG_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SLUNG_BUILD_PYTHON "Build the Python module (pybind11 + numpy: build/python/slung)" ON)
+
+# The static libraries are also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -189,6 +193,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/slung.pc DESTINATION ${CMAKE_INSTALL_L
 
 if(SLUNG_BUILD_TESTS)
   enable_testing()
+endif()
+if(SLUNG_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(SLUNG_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(SLUNG_BUILD_BENCH)

@@ -14,22 +14,9 @@ import warnings
 import numpy as np
 import pytest
 
-PYTHON_DIR = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(PYTHON_DIR))
-
-
 def load_envs_module(name):
-    """Import python/slung/envs/<name>.py as `_slung_envs_under_test.<name>`."""
-    package = "_slung_envs_under_test"
-    if package not in sys.modules:
-        envs_dir = PYTHON_DIR / "slung" / "envs"
-        spec = importlib.util.spec_from_file_location(
-            package, envs_dir / "__init__.py", submodule_search_locations=[str(envs_dir)]
-        )
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[package] = module
-        spec.loader.exec_module(module)
-    return importlib.import_module(f"{package}.{name}")
+    """slung.envs.<name> from the built package (PYTHONPATH=build/python)."""
+    return importlib.import_module(f"slung.envs.{name}")
 
 
 spaces = load_envs_module("spaces")

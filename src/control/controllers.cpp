@@ -406,10 +406,14 @@ class PathReferenceMonitor final : public Monitor {
   }
   void values(const TeamTruth&, const std::vector<const Controller*>& team,
               double* out) const override {
+    // The mean path parameter of the team's path-following controllers (a vehicle flown by
+    // another controller, e.g. a user's, has none).
+    int n = 0;
+    for (const Controller* c : team) n += dynamic_cast<const PathFollowingController*>(c) ? 1 : 0;
     double g_mean = 0.0;
     for (const Controller* c : team)
-      g_mean += static_cast<const PathFollowingController*>(c)->state().gamma /
-                static_cast<double>(team.size());
+      if (const auto* pf = dynamic_cast<const PathFollowingController*>(c))
+        g_mean += pf->state().gamma / static_cast<double>(n);
     const FormationPathPoint ref = formation_path(path_, -1, g_mean);
     RowWriter w(out);
     w.put(ref.p);

@@ -9,11 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <utility>
 
 #include "slung/control/controllers.hpp"
+#include "slung/io/session.hpp"
 
 namespace slung::io {
 
@@ -174,101 +177,226 @@ nlohmann::json rk45_json(const Rk45Stats& st) {
   return {{"accepted", st.accepted}, {"rejected", st.rejected}, {"forced", st.forced}};
 }
 
-// The common loop: log at log ticks, step, stop at the end or at the first failure.
-template <class Sim>
-void run_loop(Sim& sim, const std::vector<std::string>& names, std::FILE* log, Series& series,
-              EventLog& events, const RunOptions& opt, RunResult& res) {
-  std::vector<double> row(names.size());
-  fmt::memory_buffer line;
-  std::string head;
-  for (const std::string& n : names) head += (head.empty() ? "" : ",") + n;
-  head += "\n";
-  if (log) std::fputs(head.c_str(), log);
-  series.names = names;
-  series.cols.assign(names.size(), {});
-  const auto emit = [&] {
+}  // namespace
+
+struct RunSession::Impl {
+  scenario::Scenario sc;
+  SessionOptions opt;
+  std::unique_ptr<SingleLiftSim> single;
+  std::unique_ptr<MultibodySim> multi;
+  std::unique_ptr<RecoverySim> recovery;
+  std::vector<std::string> names;
+  Series series;
+  EventLog events;
+  std::vector<double> row;
+  std::string error;
+  bool finished = false;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+
+  template <class F>
+  decltype(auto) visit(F&& f) {
+    if (recovery) return f(*recovery);
+    if (multi) return f(*multi);
+    return f(*single);
+  }
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    if (recovery) return f(std::as_const(*recovery));
+    if (multi) return f(std::as_const(*multi));
+    return f(std::as_const(*single));
+  }
+
+  // One row at the current state; false when a value is non-finite.
+  template <class Sim>
+  bool emit(Sim& sim) {
     sim.log_row(row.data());
     for (double v : row)
       if (!std::isfinite(v)) return false;
-    for (std::size_t i = 0; i < row.size(); ++i) series.cols[i].push_back(row[i]);
-    if (!log) return true;
+    if (opt.record_log)
+      for (std::size_t i = 0; i < row.size(); ++i) series.cols[i].push_back(row[i]);
+    return true;
+  }
+
+  // The loop of a run: log at log ticks, step, stop at the end or at the first failure.
+  // Returns after n physics steps, or after the first one that ends a control period.
+  template <class Sim>
+  long advance(Sim& sim, long n, bool to_control) {
+    long taken = 0;
+    while (!finished && taken < n) {
+      if (sim.log_due() && !emit(sim)) {
+        error = fmt::format("a logged value became non-finite at t = {} s", sim.state().t);
+        finished = true;
+        break;
+      }
+      if (sim.done()) {
+        finished = true;
+        break;
+      }
+      if (auto err = sim.step()) {
+        error = *err;
+        finished = true;
+        break;
+      }
+      ++taken;
+      events.watch(sim);
+      if (opt.stop && opt.stop->requested) {
+        error = opt.stop->reason;
+        finished = true;
+        break;
+      }
+      if (to_control && sim.plant().tick() % sim.plant().dividers().control_every == 0) break;
+    }
+    return taken;
+  }
+};
+
+RunSession::RunSession(const scenario::Scenario& s, SessionOptions opt)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.sc = s;
+  m.opt = std::move(opt);
+  if (s.family == "recovery")
+    m.recovery = std::make_unique<RecoverySim>(m.sc.recovery, s.seed, m.opt.controllers);
+  else if (s.family == "multibody")
+    m.multi = std::make_unique<MultibodySim>(m.sc.multibody, s.seed, m.opt.controllers);
+  else
+    m.single = std::make_unique<SingleLiftSim>(m.sc.single_lift, s.seed, m.opt.controllers);
+  m.names = m.visit([](auto& sim) { return sim.columns(); });
+  m.row.assign(m.names.size(), 0.0);
+  m.series.names = m.names;
+  m.series.cols.assign(m.names.size(), {});
+}
+
+RunSession::~RunSession() = default;
+
+long RunSession::step(long n) {
+  return impl_->visit([&](auto& sim) { return impl_->advance(sim, n, false); });
+}
+long RunSession::step_control() {
+  return impl_->visit(
+      [&](auto& sim) { return impl_->advance(sim, std::numeric_limits<long>::max(), true); });
+}
+bool RunSession::finished() const {
+  return impl_->finished;
+}
+bool RunSession::failed() const {
+  return !impl_->error.empty();
+}
+const std::string& RunSession::error() const {
+  return impl_->error;
+}
+const scenario::Scenario& RunSession::scenario() const {
+  return impl_->sc;
+}
+double RunSession::t() const {
+  return impl_->visit([](const auto& sim) { return sim.plant().time(); });
+}
+long RunSession::tick() const {
+  return impl_->visit([](const auto& sim) { return sim.plant().tick(); });
+}
+long RunSession::total_steps() const {
+  return impl_->visit([](const auto& sim) { return sim.total_steps(); });
+}
+double RunSession::dt() const {
+  return impl_->visit([](const auto& sim) { return sim.plant().dt(); });
+}
+long RunSession::control_every() const {
+  return impl_->visit([](const auto& sim) { return sim.plant().dividers().control_every; });
+}
+int RunSession::vehicles() const {
+  return impl_->visit([](const auto& sim) { return sim.vehicles(); });
+}
+bool RunSession::at_end() const {
+  return impl_->visit([](const auto& sim) { return sim.done(); });
+}
+PlatformTruth RunSession::truth(int k) {
+  if (k < 0 || k >= vehicles()) throw std::out_of_range("no vehicle " + std::to_string(k));
+  PlatformTruth x;
+  impl_->visit([&](auto& sim) { sim.plant().truth(k, x); });
+  return x;
+}
+Vec3 RunSession::load_position() {
+  TeamTruth tt;
+  impl_->visit([&](auto& sim) { sim.plant().team_truth(tt); });
+  return tt.load_p;
+}
+const VehicleMeasurement& RunSession::measurement(int k) const {
+  if (k < 0 || k >= vehicles()) throw std::out_of_range("no vehicle " + std::to_string(k));
+  return impl_->visit(
+      [&](const auto& sim) -> const VehicleMeasurement& { return sim.agent(k).measurement(); });
+}
+const std::vector<std::string>& RunSession::columns() const {
+  return impl_->names;
+}
+const Series& RunSession::series() const {
+  return impl_->series;
+}
+
+namespace {
+
+// log.csv: the header, then one line per row, each value in the shortest form that reads back
+// to the same double.
+void write_log(const fs::path& p, const Series& series) {
+  AtomicFile f(p);
+  std::string head;
+  for (const std::string& n : series.names) head += (head.empty() ? "" : ",") + n;
+  head += "\n";
+  std::fputs(head.c_str(), f.get());
+  fmt::memory_buffer line;
+  const std::size_t rows = series.rows();
+  for (std::size_t r = 0; r < rows; ++r) {
     line.clear();
-    for (std::size_t i = 0; i < row.size(); ++i) {
+    for (std::size_t i = 0; i < series.cols.size(); ++i) {
       if (i) line.push_back(',');
-      fmt::format_to(std::back_inserter(line), "{}", row[i]);
+      fmt::format_to(std::back_inserter(line), "{}", series.cols[i][r]);
     }
     line.push_back('\n');
-    std::fwrite(line.data(), 1, line.size(), log);
-    return true;
-  };
-  Progress bar(opt.progress);
-  const long total = sim.total_steps();
-  while (true) {
-    if (sim.log_due() && !emit()) {
-      res.error = fmt::format("a logged value became non-finite at t = {} s", sim.state().t);
-      break;
-    }
-    if (sim.done()) break;
-    if (auto err = sim.step()) {
-      res.error = *err;
-      break;
-    }
-    events.watch(sim);
-    if ((sim.state().tick & 1023) == 0) bar.update(sim.state().tick, total);
+    std::fwrite(line.data(), 1, line.size(), f.get());
   }
-  bar.update(sim.state().tick, total);
-  bar.finish();
-  res.physics_steps = sim.state().tick;
+  f.commit();
 }
 
 }  // namespace
 
-RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const fs::path out(opt.out_dir);
-  if (opt.write_files) fs::create_directories(out);
+RunResult RunSession::finish(const RunOptions& opt) {
+  Impl& m = *impl_;
+  while (!m.finished) step(std::numeric_limits<long>::max());
   RunResult res;
+  res.error = m.error;
+  res.ok = m.error.empty();
+  res.physics_steps = tick();
   using nlohmann::json;
   json j;
-  Series series;
-  EventLog events;
-  std::unique_ptr<AtomicFile> log_file;
-  if (opt.write_files) log_file = std::make_unique<AtomicFile>(out / "log.csv");
-  std::FILE* log = log_file ? log_file->get() : nullptr;
-  const auto commit_log = [&] {
-    if (log_file) log_file->commit();
-  };
-  double t_end = 0;
+  const fs::path out(opt.out_dir);
+  if (opt.write_files) {
+    fs::create_directories(out);
+    write_log(out / "log.csv", m.series);
+  }
+  const scenario::Scenario& s = m.sc;
   std::string integrator;
-  if (s.family == "recovery") {
-    const RecoverySimModel& m = s.recovery;
-    RecoverySim sim(m, s.seed);
-    run_loop(sim, sim.columns(), log, series, events, opt, res);
-    t_end = sim.state().t;
-    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+  if (m.recovery) {
+    const RecoverySim& sim = *m.recovery;
+    const RecoverySimModel& md = s.recovery;
+    integrator = md.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
     recovery_summary(sim, j);
     j["pseudo_inverse_solves"] = sim.plant().workspace().fallback_solves;
-    commit_log();
-    res.ok = res.error.empty();
     const RecoveryOutcome& o = sim.state().out;
     res.abort_reason = abort_reason_name(o.abort);
-    if (res.ok) res.metrics = recovery_metrics(series, sim);
-  } else if (s.family == "multibody") {
-    const MultibodySimModel& m = s.multibody;
-    MultibodySim sim(m, s.seed);
-    run_loop(sim, sim.columns(), log, series, events, opt, res);
-    t_end = sim.state().t;
-    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+    if (res.ok) res.metrics = recovery_metrics(m.series, sim);
+  } else if (m.multi) {
+    const MultibodySim& sim = *m.multi;
+    const MultibodySimModel& md = s.multibody;
+    integrator = md.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
     j["bodies"] = json::object();
-    for (std::size_t k = 0; k < m.uavs.size(); ++k)
-      j["bodies"]["uav" + std::to_string(k + 1)] = {{"mass_kg", m.uavs[k].params.mass},
+    for (std::size_t k = 0; k < md.uavs.size(); ++k)
+      j["bodies"]["uav" + std::to_string(k + 1)] = {{"mass_kg", md.uavs[k].params.mass},
                                                     {"kind", "multirotor"}};
-    const BodySpec& lb = sim.model().mb.bodies[m.load];
+    const BodySpec& lb = sim.model().mb.bodies[md.load];
     j["bodies"]["load"] = {{"mass_kg", lb.mass},
                            {"kind", lb.kind == BodyKind::kRigid ? "rigid_body" : "point_mass"}};
     j["cables"] = json::object();
-    for (std::size_t i = 0; i < m.mb.cables.size(); ++i) {
-      const CableSpec& c = m.mb.cables[i];
+    for (std::size_t i = 0; i < md.mb.cables.size(); ++i) {
+      const CableSpec& c = md.mb.cables[i];
       j["cables"]["cable" + std::to_string(i + 1)] = {
           {"from", sim.model().mb.bodies[c.body_a].name},
           {"to", sim.model().mb.bodies[c.body_b].name},
@@ -291,31 +419,26 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
           {"dropped_overflow", st.dropped_overflow},
           {"mean_latency_s", st.mean_latency()}};
     }
-    if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
-    commit_log();
-    res.ok = res.error.empty();
-    if (res.ok) res.metrics = multibody_metrics(series, m);
+    if (md.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
+    if (res.ok) res.metrics = multibody_metrics(m.series, md);
   } else {
-    const SingleLiftModel& m = s.single_lift;
-    SingleLiftSim sim(m, s.seed);
-    run_loop(sim, sim.columns(), log, series, events, opt, res);
-    t_end = sim.state().t;
-    integrator = m.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
-    j["bodies"] = {{"uav1", {{"mass_kg", m.plant.m_c}, {"kind", "multirotor"}}},
-                   {"load", {{"mass_kg", m.plant.m_L}, {"kind", "point_mass"}}}};
+    const SingleLiftSim& sim = *m.single;
+    const SingleLiftModel& md = s.single_lift;
+    integrator = md.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
+    j["bodies"] = {{"uav1", {{"mass_kg", md.plant.m_c}, {"kind", "multirotor"}}},
+                   {"load", {{"mass_kg", md.plant.m_L}, {"kind", "point_mass"}}}};
     j["cables"] = {
-        {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", m.plant.L}, {"kind", "rigid"}}}};
-    if (m.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
-    commit_log();
-    res.ok = res.error.empty();
+        {"cable1",
+         {{"from", "uav1"}, {"to", "load"}, {"length_m", md.plant.L}, {"kind", "rigid"}}}};
+    if (md.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
     if (res.ok) {
       // The reference model's limits (the backstepping controller's, else the defaults).
-      const auto* bs = dynamic_cast<const BacksteppingSpec*>(m.controller.get());
+      const auto* bs = dynamic_cast<const BacksteppingSpec*>(md.controller.get());
       const ReferenceModelParams r = bs ? bs->params.reference : ReferenceModelParams{};
-      res.metrics = single_lift_metrics(series, {r.v_max, r.a_max, r.j_max});
+      res.metrics = single_lift_metrics(m.series, {r.v_max, r.a_max, r.j_max});
     }
   }
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.t0).count();
 
   // summary.json.
   j["scenario"] = s.name;
@@ -324,19 +447,32 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   j["seed"] = s.seed;
   j["status"] = res.ok ? "ok" : "failed";
   if (!res.ok) j["error"] = res.error;
-  j["duration_s"] = t_end;
+  j["duration_s"] = t();
   j["physics_steps"] = res.physics_steps;
   j["wall_time_s"] = res.wall_time_s;
   j["integrator"] = integrator;
   if (!j.contains("enums")) j["enums"] = json::object();
-  j["events"] = events.list;
+  j["events"] = m.events.list;
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
+  res.summary = j.dump(2) + "\n";
   if (opt.write_files) {
-    write_text(out / "summary.json", j.dump(2) + "\n");
+    write_text(out / "summary.json", res.summary);
     write_text(out / "scenario.yaml", scenario::resolved_yaml(s));
   }
   return res;
+}
+
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
+  RunSession run(s);
+  Progress bar(opt.progress);
+  const long total = run.total_steps();
+  while (!run.finished()) {
+    run.step(1024);
+    bar.update(run.tick(), total);
+  }
+  bar.finish();
+  return run.finish(opt);
 }
 
 }  // namespace slung::io

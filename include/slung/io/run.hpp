@@ -24,6 +24,7 @@ struct RunResult {
   long physics_steps = 0;
   double wall_time_s = 0;
   std::string abort_reason = "none";  // recovery family: the failsafe that aborted, or "none"
+  std::string summary;                // summary.json's text
 };
 
 // Simulates s; writes the folder; returns ok = false when the run failed (summary says why).

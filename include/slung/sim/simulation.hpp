@@ -15,6 +15,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -62,6 +63,11 @@ concept Plant = requires(P& p, const P& cp, int k, PlatformTruth& x, Inbox& ib, 
   p.team_truth(tt);
 };
 
+// Per vehicle, an optional maker of the controller that replaces the scenario's (a user's own
+// controller, a Python object, an environment's action): empty entries keep the scenario's.
+using ControllerMaker = std::function<std::unique_ptr<Controller>(const VehicleContext&)>;
+using ControllerOverrides = std::vector<ControllerMaker>;
+
 template <class P>
 requires Plant<P>
 class Simulation {
@@ -69,7 +75,8 @@ class Simulation {
   using Model = typename P::Model;
 
   // Throws std::invalid_argument when the model has no controller or a part is invalid.
-  Simulation(const Model& model, std::uint64_t seed) : plant_(model, seed) {
+  Simulation(const Model& model, std::uint64_t seed, const ControllerOverrides& overrides = {})
+      : plant_(model, seed) {
     const ControllerSpec* spec = plant_.controller_spec();
     if (!spec) throw std::invalid_argument("the scenario has no controller");
     const int n = plant_.vehicles();
@@ -77,7 +84,9 @@ class Simulation {
     inbox_.resize(static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k) {
       const AgentSetup s = plant_.agent_setup(k);
-      agents_[idx(k)].init(s.sensors, plant_.dt(), s.seed, s.ctx, spec->make(s.ctx));
+      const bool own = idx(k) < overrides.size() && overrides[idx(k)];
+      agents_[idx(k)].init(s.sensors, plant_.dt(), s.seed, s.ctx,
+                           own ? overrides[idx(k)](s.ctx) : spec->make(s.ctx));
       inbox_[idx(k)].init(plant_.inbox_capacity());
       team_.push_back(&agents_[idx(k)].controller());
     }

@@ -1,0 +1,80 @@
+// One run in progress, stepped by its owner: the driver behind `slung run` (io::run_scenario) and
+// the Python module's slung.Simulation. It owns the world of the scenario's family, records the
+// log rows (LOGS.md columns) at the log ticks and the events, and at the end computes the
+// metrics and summary.json and writes the run folder. Frames {n} NED, SI units.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "slung/io/run.hpp"
+#include "slung/sim/simulation.hpp"
+
+namespace slung::io {
+
+// Lets code outside the step loop stop a run with a reason (a user's controller that raised an
+// exception sets it during its update; the session stops after that physics step).
+struct StopRequest {
+  bool requested = false;
+  std::string reason;
+  void request(std::string why) {
+    if (!requested) reason = std::move(why);
+    requested = true;
+  }
+};
+
+struct SessionOptions {
+  ControllerOverrides controllers;    // per vehicle; empty entries keep the scenario's controller
+  bool record_log = true;             // keep every log row in memory (series()); off in envs
+  std::shared_ptr<StopRequest> stop;  // optional
+};
+
+class RunSession {
+ public:
+  // Builds the world (throws std::invalid_argument when a part of the model is invalid).
+  explicit RunSession(const scenario::Scenario& s, SessionOptions opt = {});
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  // Advances up to n physics steps, logging at the log ticks; returns the steps taken. Stops at
+  // the end of the scenario, at the first failure (error()) or at a stop request.
+  long step(long n);
+  // Steps through control periods: returns after the first physics step that ends one (or at
+  // the end / failure). The env API steps exactly one control period per call.
+  long step_control();
+  bool finished() const;  // the end was reached (and its row logged) or the run failed
+  bool failed() const;
+  const std::string& error() const;
+
+  const scenario::Scenario& scenario() const;
+  double t() const;  // s
+  long tick() const;
+  long total_steps() const;
+  double dt() const;           // s, physics step
+  long control_every() const;  // physics steps per control period
+  int vehicles() const;
+  bool at_end() const;  // every physics step of the scenario is done
+
+  // The truth of vehicle k as its hardware sees it (position, velocity, attitude, wire, tension),
+  // and the load (the net in the recovery family): position {n} (m).
+  PlatformTruth truth(int k);
+  Vec3 load_position();
+  // What vehicle k's agent knows now (its sensors and navigation).
+  const VehicleMeasurement& measurement(int k) const;
+
+  // The log so far: LOGS.md column names and values (empty when record_log is off).
+  const std::vector<std::string>& columns() const;
+  const Series& series() const;
+
+  // Runs to the end (if not there yet), then computes the metrics and the summary
+  // (RunResult::summary, summary.json's text) and, when opt.write_files, writes opt.out_dir.
+  RunResult finish(const RunOptions& opt);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slung::io
