@@ -8,6 +8,8 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 find_package(pybind11 2.10 CONFIG REQUIRED)
+# The interpreter, for tests/install_test.sh.
+set(SLUNG_PYTHON_EXE ${Python3_EXECUTABLE} CACHE INTERNAL "")
 
 set(SLUNG_PY_BUILD_DIR ${CMAKE_BINARY_DIR}/python/slung)
 pybind11_add_module(_slung MODULE NO_EXTRAS src/module.cpp src/py_controller.cpp src/envs.cpp)

@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/web.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j "$(nproc)" --target slung
+cmake --build build -j "$(nproc)" --target slung _slung  # the CLI and the Python module (build/python/slung)
 ./build/slung run scenarios/ch3_step_damped.yaml --out runs/ch3_step_damped --report

@@ -56,5 +56,6 @@ add_test(NAME install_relocated
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:slung> ${CMAKE_CXX_COMPILER}
                  ${CMAKE_BINARY_DIR}/install_tmp "${SLUNG_CONSUMER_FLAGS}" ${SLUNG_CHECK_RUN})
-set_tests_properties(install_relocated PROPERTIES ENVIRONMENT "CMAKE=${CMAKE_COMMAND}"
+set_tests_properties(install_relocated PROPERTIES ENVIRONMENT
+                     "CMAKE=${CMAKE_COMMAND};SLUNG_PYTHON=${SLUNG_PYTHON_EXE}"
                                                   TIMEOUT 300)

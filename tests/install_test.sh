@@ -136,5 +136,27 @@ if [ -x ex_build/custom_controller ]; then
   [ ! -e bad ] || bad "example bad input wrote a folder"
 fi
 
+# The Python module (when slung was built with it: SLUNG_PYTHON is its interpreter): installed
+# where that python3 finds it under the prefix, it finds the moved prefix's data by itself.
+if [ -n "${SLUNG_PYTHON:-}" ]; then
+  step "Python module from the moved prefix"
+  pkg=$(ls -d "$P"/lib/python3*/dist-packages/slung 2>/dev/null | head -1)
+  if [ -z "$pkg" ] || ! ls "$pkg"/_slung*.so > /dev/null 2>&1; then
+    bad "the Python package slung is not installed under $P/lib/python3*/dist-packages"
+  else
+    out=$(cd "$TMP/elsewhere" && PYTHONPATH=$(dirname "$pkg") "$SLUNG_PYTHON" -c "
+import slung
+r = slung.run('ch3_step', seed=1, out='py_run')
+print(r.status, slung.data_dir(), len(r.log['t']))
+env = slung.envs.make('SlungSingleLift-v0')
+env.reset(seed=0)
+print('env', env.step(env.action_space.sample())[0].shape)
+" 2>&1) || bad "python: $out"
+    case "$out" in "ok $P/share/slung 4001"*"env (16,)"*) ;; *) bad "python from the prefix: $out" ;; esac
+    cmp -s "$TMP/elsewhere/py_run/log.csv" "$TMP/elsewhere/R/log.csv" ||
+      bad "the installed module's ch3_step log.csv differs from the installed CLI's"
+  fi
+fi
+
 [ $fail -eq 0 ] && echo "install_relocated: ok"
 exit $fail

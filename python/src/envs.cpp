@@ -5,10 +5,13 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -35,6 +38,23 @@ std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
+}
+
+// The scenario of one episode: the seed, and with wind_range > 0 the mean wind's x and y moved
+// by U(-wind_range, wind_range) drawn from the seed.
+template <class WindOf>
+std::shared_ptr<const Scenario> episode_scenario(const Scenario& base, std::uint64_t seed,
+                                                 double wind_range, WindOf wind_of) {
+  auto sc = std::make_shared<Scenario>(base);
+  sc->seed = seed;
+  if (wind_range > 0) {
+    std::mt19937_64 rng(splitmix64(seed));
+    std::uniform_real_distribution<double> u(-wind_range, wind_range);
+    WindParams& w = wind_of(*sc);
+    w.mean.x() += u(rng);
+    w.mean.y() += u(rng);
+  }
+  return sc;
 }
 
 // The environment's action as a vehicle's controller: the setpoint set before each control
@@ -99,15 +119,19 @@ class ActionController final : public Controller {
 
 // ---------------------------------------------------------------------------------------------
 
-struct SingleLiftOptions {
+// What both kinds of episode share.
+struct EpisodeOptions {
   bool acceleration = false;  // action = desired acceleration {n} (m/s^2) instead of force (N)
+  double ground_z = 0.0;      // NED z of the ground (m): terminated when below it
+  double wind_range = 0.0;    // m/s: each reset adds U(-r, r) to the mean wind's x and y
+  long max_steps = 0;         // env steps per episode (0: the scenario's duration)
+  double termination_penalty = 0.0;
+};
+
+struct SingleLiftOptions : EpisodeOptions {
   double w_p = 1.0, w_v = 0.1, w_swing = 10.0, w_rate = 1.0, w_u = 0.01;
   double max_position_error = 10.0;  // m from the reference
   double max_swing = 1.0;            // rad, |phi_L| or |theta_L|
-  double ground_z = 0.0;             // NED z of the ground (m): terminated when below it
-  double wind_range = 0.0;           // m/s: each reset adds U(-r, r) to the mean wind's x and y
-  long max_steps = 0;                // env steps per episode (0: the scenario's duration)
-  double termination_penalty = 0.0;
 };
 
 class SingleLiftCore {
@@ -123,15 +147,8 @@ class SingleLiftCore {
   }
 
   void reset(std::uint64_t seed, float* obs) {
-    Scenario sc = *base_;
-    sc.seed = seed;
-    if (o_.wind_range > 0) {
-      std::mt19937_64 rng(splitmix64(seed));
-      std::uniform_real_distribution<double> u(-o_.wind_range, o_.wind_range);
-      sc.single_lift.wind.mean.x() += u(rng);
-      sc.single_lift.wind.mean.y() += u(rng);
-    }
-    scenario_ = std::make_shared<Scenario>(std::move(sc));
+    scenario_ = episode_scenario(*base_, seed, o_.wind_range,
+                                 [](Scenario& x) -> WindParams& { return x.single_lift.wind; });
     io::SessionOptions opt;
     opt.record_log = false;
     ActionController** slot = &act_;
@@ -223,16 +240,11 @@ class SingleLiftCore {
 
 // ---------------------------------------------------------------------------------------------
 
-struct CoopOptions {
-  bool acceleration = false;
+struct CoopOptions : EpisodeOptions {
   Vec3 target_offset = Vec3(5, 0, 0);  // m: the load's goal relative to its start, {n}
   double w_p = 1.0, w_swing = 1.0, w_u = 0.01;
   double max_load_error = 15.0;  // m
   double min_separation = 0.3;   // m between two vehicles
-  double ground_z = 0.0;
-  double wind_range = 0.0;
-  long max_steps = 0;
-  double termination_penalty = 0.0;
 };
 
 class CoopCore {
@@ -249,15 +261,8 @@ class CoopCore {
   int obs_dim() const { return 12 + 8 * (n_ - 1); }
 
   void reset(std::uint64_t seed, float* obs) {
-    Scenario sc = *base_;
-    sc.seed = seed;
-    if (o_.wind_range > 0) {
-      std::mt19937_64 rng(splitmix64(seed));
-      std::uniform_real_distribution<double> u(-o_.wind_range, o_.wind_range);
-      sc.multibody.wind.mean.x() += u(rng);
-      sc.multibody.wind.mean.y() += u(rng);
-    }
-    scenario_ = std::make_shared<Scenario>(std::move(sc));
+    scenario_ = episode_scenario(*base_, seed, o_.wind_range,
+                                 [](Scenario& x) -> WindParams& { return x.multibody.wind; });
     io::SessionOptions opt;
     opt.record_log = false;
     act_.assign(static_cast<std::size_t>(n_), nullptr);
@@ -386,7 +391,9 @@ class CoopCore {
 
 // ---------------------------------------------------------------------------------------------
 
-// T-1 worker threads plus the caller; run(f) calls f(w) for every w in [0, T) and waits.
+// T-1 worker threads plus the caller; run(f) calls f(w) for every w in [0, T) and waits. A
+// thread that waits spins for a while before it sleeps: an env step is a few hundred
+// microseconds, less than waking a sleeping thread costs on a busy machine.
 class Pool {
  public:
   explicit Pool(int threads) : n_(std::max(1, threads)) {
@@ -395,42 +402,45 @@ class Pool {
   ~Pool() {
     {
       std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
+      stop_.store(true);
     }
     cv_.notify_all();
     for (std::thread& t : th_) t.join();
   }
   int size() const { return n_; }
   void run(const std::function<void(int)>& f) {
+    job_ = &f;
+    pending_.store(n_ - 1, std::memory_order_release);
     {
       std::lock_guard<std::mutex> lock(mu_);
-      job_ = &f;
-      pending_ = n_ - 1;
-      ++gen_;
+      gen_.fetch_add(1, std::memory_order_acq_rel);
     }
     cv_.notify_all();
     f(0);
-    std::unique_lock<std::mutex> lock(mu_);
-    done_.wait(lock, [this] { return pending_ == 0; });
+    for (long spin = 0; pending_.load(std::memory_order_acquire) != 0;) {
+      if (++spin < kSpin) continue;
+      std::unique_lock<std::mutex> lock(mu_);
+      done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
+    }
     job_ = nullptr;
   }
 
  private:
+  static constexpr long kSpin = 200000;
   void loop(int w) {
     long seen = 0;
     while (true) {
-      const std::function<void(int)>* job = nullptr;
-      {
+      for (long spin = 0; gen_.load(std::memory_order_acquire) == seen && !stop_.load();) {
+        if (++spin < kSpin) continue;
         std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [&] { return stop_ || gen_ != seen; });
-        if (stop_) return;
-        seen = gen_;
-        job = job_;
+        cv_.wait(lock, [&] { return stop_.load() || gen_.load() != seen; });
       }
-      (*job)(w);
-      {
+      if (stop_.load()) return;
+      seen = gen_.load(std::memory_order_acquire);
+      (*job_)(w);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
         std::lock_guard<std::mutex> lock(mu_);
-        if (--pending_ == 0) done_.notify_one();
+        done_.notify_one();
       }
     }
   }
@@ -439,14 +449,15 @@ class Pool {
   std::mutex mu_;
   std::condition_variable cv_, done_;
   const std::function<void(int)>* job_ = nullptr;
-  long gen_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  std::atomic<long> gen_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
 };
 
-// K single-lift worlds stepped on T threads (env i on thread i mod T: results do not depend on
-// T). Autoreset as Gymnasium's vector envs (next step): the step after an episode ended resets
-// that world (its action unused) and returns its first observation, reward 0, not done.
+// K single-lift worlds stepped on T threads (thread w steps the contiguous block
+// [w K / T, (w + 1) K / T); every world is independent, so results do not depend on T). Autoreset
+// as Gymnasium's vector envs (next step): the step after an episode ended resets that world (its
+// action unused) and returns its first observation, reward 0, not done.
 class VectorCore {
  public:
   VectorCore(std::shared_ptr<const Scenario> s, const SingleLiftOptions& o, int k, int threads)
@@ -465,15 +476,15 @@ class VectorCore {
     const int K = size();
     std::vector<std::string> errors(static_cast<std::size_t>(K));
     pool_.run([&](int w) {
-      for (int i = w; i < K; i += pool_.size()) {
+      for (int i = begin(w), e = begin(w + 1); i < e; ++i) {
         const auto u = static_cast<std::size_t>(i);
         try {
           seed_[u] = seeds[u];
           episode_[u] = 0;
           ended_[u] = 0;
           envs_[u]->reset(seeds[u], obs + static_cast<std::ptrdiff_t>(i) * SingleLiftCore::kObs);
-        } catch (const std::exception& e) {
-          errors[u] = e.what();
+        } catch (const std::exception& ex) {
+          errors[u] = ex.what();
         }
       }
     });
@@ -481,10 +492,23 @@ class VectorCore {
       if (!e.empty()) throw std::runtime_error(e);
   }
 
-  void step(const double* actions, float* obs, double* rew, bool* term, bool* trunc) {
+  // The action bounds (clipped to) and the actions' check: finite (std::invalid_argument).
+  void set_bounds(const Vec3& lo, const Vec3& hi) {
+    lo_ = lo;
+    hi_ = hi;
+  }
+  void step(const double* raw, float* obs, double* rew, bool* term, bool* trunc) {
     const int K = size();
+    clipped_.resize(static_cast<std::size_t>(3 * K));
+    for (int i = 0; i < 3 * K; ++i) {
+      if (!std::isfinite(raw[i]))
+        throw std::invalid_argument("actions must be finite (world " + std::to_string(i / 3) +
+                                    " has " + std::to_string(raw[i]) + ")");
+      clipped_[static_cast<std::size_t>(i)] = std::clamp(raw[i], lo_(i % 3), hi_(i % 3));
+    }
+    const double* actions = clipped_.data();
     pool_.run([&](int w) {
-      for (int i = w; i < K; i += pool_.size()) {
+      for (int i = begin(w), e = begin(w + 1); i < e; ++i) {
         const auto u = static_cast<std::size_t>(i);
         float* o = obs + static_cast<std::ptrdiff_t>(i) * SingleLiftCore::kObs;
         if (ended_[u]) {
@@ -509,6 +533,10 @@ class VectorCore {
   SingleLiftCore& env(int i) { return *envs_.at(static_cast<std::size_t>(i)); }
 
  private:
+  int begin(int w) const { return static_cast<int>(static_cast<long>(w) * size() / pool_.size()); }
+  Vec3 lo_ = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  Vec3 hi_ = Vec3::Constant(std::numeric_limits<double>::infinity());
+  std::vector<double> clipped_;
   Pool pool_;
   std::vector<std::unique_ptr<SingleLiftCore>> envs_;
   std::vector<std::uint64_t> seed_, episode_;
@@ -530,21 +558,28 @@ const double* actions_of(const pyb::array_t<double, pyb::array::c_style>& a, pyb
 
 }  // namespace
 
+// The options both kinds of episode share, on a bound options class.
+template <class Opt>
+pyb::class_<Opt> bind_options(pyb::module_& m, const char* name) {
+  pyb::class_<Opt> c(m, name);
+  c.def(pyb::init<>())
+      .def_readwrite("acceleration", &Opt::acceleration)
+      .def_readwrite("ground_z", &Opt::ground_z)
+      .def_readwrite("wind_range", &Opt::wind_range)
+      .def_readwrite("max_steps", &Opt::max_steps)
+      .def_readwrite("termination_penalty", &Opt::termination_penalty);
+  return c;
+}
+
 void bind_envs(pyb::module_& m) {
-  pyb::class_<SingleLiftOptions>(m, "_SingleLiftOptions")
-      .def(pyb::init<>())
-      .def_readwrite("acceleration", &SingleLiftOptions::acceleration)
+  bind_options<SingleLiftOptions>(m, "_SingleLiftOptions")
       .def_readwrite("w_p", &SingleLiftOptions::w_p)
       .def_readwrite("w_v", &SingleLiftOptions::w_v)
       .def_readwrite("w_swing", &SingleLiftOptions::w_swing)
       .def_readwrite("w_rate", &SingleLiftOptions::w_rate)
       .def_readwrite("w_u", &SingleLiftOptions::w_u)
       .def_readwrite("max_position_error", &SingleLiftOptions::max_position_error)
-      .def_readwrite("max_swing", &SingleLiftOptions::max_swing)
-      .def_readwrite("ground_z", &SingleLiftOptions::ground_z)
-      .def_readwrite("wind_range", &SingleLiftOptions::wind_range)
-      .def_readwrite("max_steps", &SingleLiftOptions::max_steps)
-      .def_readwrite("termination_penalty", &SingleLiftOptions::termination_penalty);
+      .def_readwrite("max_swing", &SingleLiftOptions::max_swing);
 
   pyb::class_<SingleLiftCore>(m, "_SingleLiftCore")
       .def(pyb::init<std::shared_ptr<const Scenario>, const SingleLiftOptions&>())
@@ -572,19 +607,13 @@ void bind_envs(pyb::module_& m) {
       .def_property_readonly("total_mass", &SingleLiftCore::total_mass)
       .def_property_readonly("g", &SingleLiftCore::g);
 
-  pyb::class_<CoopOptions>(m, "_CoopOptions")
-      .def(pyb::init<>())
-      .def_readwrite("acceleration", &CoopOptions::acceleration)
+  bind_options<CoopOptions>(m, "_CoopOptions")
       .def_readwrite("target_offset", &CoopOptions::target_offset)
       .def_readwrite("w_p", &CoopOptions::w_p)
       .def_readwrite("w_swing", &CoopOptions::w_swing)
       .def_readwrite("w_u", &CoopOptions::w_u)
       .def_readwrite("max_load_error", &CoopOptions::max_load_error)
-      .def_readwrite("min_separation", &CoopOptions::min_separation)
-      .def_readwrite("ground_z", &CoopOptions::ground_z)
-      .def_readwrite("wind_range", &CoopOptions::wind_range)
-      .def_readwrite("max_steps", &CoopOptions::max_steps)
-      .def_readwrite("termination_penalty", &CoopOptions::termination_penalty);
+      .def_readwrite("min_separation", &CoopOptions::min_separation);
 
   pyb::class_<CoopCore>(m, "_CoopCore")
       .def(pyb::init<std::shared_ptr<const Scenario>, const CoopOptions&>())
@@ -614,6 +643,45 @@ void bind_envs(pyb::module_& m) {
       .def_property_readonly("t", &CoopCore::t)
       .def_property_readonly("target", &CoopCore::target);
 
+  // Benchmarks (bench/python_bench.py): the C++ single-world rates the Python layers are
+  // compared with, measured in this process. Each returns the wall time (s).
+  m.def(
+      "_bench_cpp_env",
+      [](std::shared_ptr<const Scenario> s, const SingleLiftOptions& o, long steps) {
+        pyb::gil_scoped_release nogil;
+        SingleLiftCore c(s, o);
+        float obs[SingleLiftCore::kObs];
+        const auto t0 = std::chrono::steady_clock::now();
+        c.reset(1, obs);
+        const double a[3] = {0.0, 0.0, o.acceleration ? 0.0 : -c.total_mass() * c.g()};
+        std::uint64_t episode = 1;
+        for (long i = 0; i < steps; ++i) {
+          bool te = false, tr = false;
+          c.step(a, obs, te, tr);
+          if (te || tr) c.reset(++episode, obs);
+        }
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      },
+      "scenario"_a, "options"_a, "steps"_a);
+  m.def(
+      "_bench_cpp_run",
+      [](std::shared_ptr<const Scenario> s, bool record_log) {
+        double wall = 0;
+        long ticks = 0;
+        {
+          pyb::gil_scoped_release nogil;
+          const auto t0 = std::chrono::steady_clock::now();
+          io::SessionOptions opt;
+          opt.record_log = record_log;
+          io::RunSession run(*s, std::move(opt));
+          while (!run.finished()) run.step(std::numeric_limits<long>::max());
+          wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          ticks = run.tick();
+        }
+        return pyb::make_tuple(wall, ticks);
+      },
+      "scenario"_a, "record_log"_a = true);
+
   pyb::class_<VectorCore>(m, "_VectorCore")
       .def(pyb::init<std::shared_ptr<const Scenario>, const SingleLiftOptions&, int, int>())
       .def_property_readonly("num_envs", &VectorCore::size)
@@ -627,8 +695,9 @@ void bind_envs(pyb::module_& m) {
              c.reset(seeds, o);
            })
       .def("step",
-           [](VectorCore& c, const pyb::array_t<double, pyb::array::c_style>& a, pyb::array obs,
-              pyb::array rew, pyb::array term, pyb::array trunc) {
+           [](VectorCore& c,
+              const pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>& a,
+              pyb::array obs, pyb::array rew, pyb::array term, pyb::array trunc) {
              const double* ap = actions_of(a, 3 * c.size());
              float* o = buffer<float>(obs, c.size() * SingleLiftCore::kObs, "obs");
              double* r = buffer<double>(rew, c.size(), "rewards");
@@ -637,6 +706,7 @@ void bind_envs(pyb::module_& m) {
              pyb::gil_scoped_release nogil;
              c.step(ap, o, r, te, tr);
            })
+      .def("set_bounds", &VectorCore::set_bounds)
       .def_property_readonly("reasons", &VectorCore::reasons);
 }
 

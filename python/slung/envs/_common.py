@@ -37,3 +37,16 @@ def new_rng(seed):
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer or None (got {seed!r})")
     return np.random.default_rng(int(seed))
+
+
+class Seeded:
+    """The env's generator, as Gymnasium's ``np_random``: made from entropy on first use,
+    replaced by ``reset(seed=...)``."""
+
+    _rng = None
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        if self._rng is None:
+            self._rng = new_rng(None)
+        return self._rng

@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _slung
 from .._api import load
-from ._common import check_action, new_rng, seeds_from
+from ._common import Seeded, check_action, new_rng, seeds_from
 from .spaces import Box
 
 _OPTION_KEYS = (
@@ -94,7 +94,7 @@ def team_scenario_yaml(n: int, mass: float = 2.0, load_mass: float = 0.5, radius
     )
 
 
-class CoopTransportEnv:
+class CoopTransportEnv(Seeded):
     """PettingZoo-style parallel environment (see the module's docstring)."""
 
     metadata = {"render_modes": [], "name": "SlungCoopTransport-v0", "is_parallelizable": True}
@@ -157,12 +157,6 @@ class CoopTransportEnv:
 
     def action_space(self, agent: str):
         return self._act_spaces[agent]
-
-    @property
-    def np_random(self) -> np.random.Generator:
-        if self._rng is None:
-            self._rng = new_rng(None)
-        return self._rng
 
     def _split(self, flat: np.ndarray) -> dict:
         return {a: flat[k].copy() for k, a in enumerate(self.possible_agents)}

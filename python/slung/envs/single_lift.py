@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import _slung
 from .._api import load
-from ._common import check_action, new_rng, seeds_from
+from ._common import Seeded, check_action, new_rng, seeds_from
 from .spaces import Box
 
 OBS_DIM = 16
@@ -79,7 +79,7 @@ def action_bounds(acceleration: bool, m: float, g: float):
     return (np.array([-w, -w, -2 * w], np.float32), np.array([w, w, 0.0], np.float32))
 
 
-class SingleLiftEnv:
+class SingleLiftEnv(Seeded):
     """Gymnasium-style single-lift environment (see the module's docstring)."""
 
     metadata = {"render_modes": [], "name": "SlungSingleLift-v0"}
@@ -107,12 +107,6 @@ class SingleLiftEnv:
         self._lo, self._hi = lo.astype(np.float64), hi.astype(np.float64)
         self._rng = None
         self._started = False
-
-    @property
-    def np_random(self) -> np.random.Generator:
-        if self._rng is None:
-            self._rng = new_rng(None)
-        return self._rng
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None:

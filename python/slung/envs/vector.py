@@ -15,12 +15,12 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _slung
-from ._common import check_action, new_rng, seeds_from
+from ._common import Seeded, check_action, new_rng, seeds_from
 from .single_lift import OBS_DIM, SingleLiftEnv
 from .spaces import batch_space
 
 
-class VectorEnv:
+class VectorEnv(Seeded):
     metadata = {"autoreset_mode": "NextStep", "render_modes": []}
     render_mode = None
 
@@ -43,15 +43,11 @@ class VectorEnv:
         self._hi = self._single._hi
         self._core = _slung._VectorCore(self._single.scenario, self._single._options,
                                         self.num_envs, int(threads))
+        self._core.set_bounds(self._lo, self._hi)
         self.threads = self._core.threads
+        self._shape = (self.num_envs, 3)
         self._rng = None
         self._started = False
-
-    @property
-    def np_random(self) -> np.random.Generator:
-        if self._rng is None:
-            self._rng = new_rng(None)
-        return self._rng
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         if seed is None:
@@ -70,13 +66,19 @@ class VectorEnv:
     def step(self, actions):
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        a = np.clip(check_action(actions, (self.num_envs, 3), "actions"), self._lo, self._hi)
-        a = np.ascontiguousarray(a)
+        # The C++ side clips to the bounds and refuses non-finite values (ValueError); the
+        # shape and dtype are checked here (quickly for a float ndarray of the right shape).
+        a = actions
+        if type(a) is not np.ndarray or a.shape != self._shape or a.dtype.kind != "f":
+            a = check_action(actions, self._shape, "actions")
         obs = np.empty((self.num_envs, OBS_DIM), np.float32)
         rew = np.empty(self.num_envs, np.float64)
         term = np.empty(self.num_envs, np.bool_)
         trunc = np.empty(self.num_envs, np.bool_)
-        self._core.step(a, obs, rew, term, trunc)
+        try:
+            self._core.step(a, obs, rew, term, trunc)
+        except ValueError as e:
+            raise ValueError(str(e)) from None
         infos = {}
         if term.any():
             reasons = np.array(self._core.reasons, dtype=object)
