@@ -47,7 +47,7 @@ install(DIRECTORY slung/ DESTINATION ${SLUNG_PYTHON_INSTALL_DIR}/slung FILES_MAT
 
 # The Python tests (pytest from Debian's python3-pytest), run by ctest and so by .ci/run.
 if(SLUNG_BUILD_TESTS)
-  foreach(t IN ITEMS api envs sweep spaces checker)
+  foreach(t IN ITEMS api envs sweep spaces checker bad_input)
     add_test(NAME python_${t}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py
