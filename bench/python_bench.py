@@ -5,8 +5,8 @@ side in one run (issue 15). Prints one line per figure.
     PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--quick]
 
 Figures:
-  run          slung.run(scenario) physics steps/s vs the C++ run driver (io::RunSession,
-               log kept in memory, no files) in this process;
+  run          slung.run(scenario) physics steps/s vs the C++ run driver (io::RunSession to
+               the end, metrics and summary, log kept in memory, no files) in this process;
   pycontrol    Simulation with a Python PD controller at 100 Hz (ch3_step) vs the same run with
                no feedback (controller none) and with the C++ backstepping controller: steps/s
                and the cost of one Python control call;

@@ -674,7 +674,10 @@ void bind_envs(pyb::module_& m) {
           io::SessionOptions opt;
           opt.record_log = record_log;
           io::RunSession run(*s, std::move(opt));
-          while (!run.finished()) run.step(std::numeric_limits<long>::max());
+          // The whole of slung.run but Python: to the end, metrics and summary, no files.
+          io::RunOptions ro;
+          ro.write_files = false;
+          (void)run.finish(ro);
           wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           ticks = run.tick();
         }

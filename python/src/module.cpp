@@ -293,11 +293,15 @@ PYBIND11_MODULE(_slung, m) {
           opt.write_files = !out.empty();
           r = run.finish(opt);
         }
+        // The columns become numpy arrays without a copy (each owns its vector).
         pyb::dict log;
-        const io::Series& ser = run.series();
-        for (std::size_t i = 0; i < ser.names.size(); ++i)
-          log[pyb::str(ser.names[i])] = pyb::array_t<double>(
-              static_cast<pyb::ssize_t>(ser.cols[i].size()), ser.cols[i].data());
+        io::Series ser = run.release_series();
+        for (std::size_t i = 0; i < ser.names.size(); ++i) {
+          auto* col = new std::vector<double>(std::move(ser.cols[i]));
+          pyb::capsule owner(col, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+          log[pyb::str(ser.names[i])] =
+              pyb::array_t<double>(static_cast<pyb::ssize_t>(col->size()), col->data(), owner);
+        }
         return pyb::make_tuple(r.ok, r.error, r.summary, r.metrics, log, r.physics_steps);
       },
       "scenario"_a, "out"_a);

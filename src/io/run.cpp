@@ -331,6 +331,9 @@ const std::vector<std::string>& RunSession::columns() const {
 const Series& RunSession::series() const {
   return impl_->series;
 }
+Series RunSession::release_series() {
+  return std::move(impl_->series);
+}
 
 namespace {
 

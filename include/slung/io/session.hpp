@@ -67,6 +67,8 @@ class RunSession {
   // The log so far: LOGS.md column names and values (empty when record_log is off).
   const std::vector<std::string>& columns() const;
   const Series& series() const;
+  // Moves the log out (after finish(): the Python module hands the columns to numpy).
+  Series release_series();
 
   // Runs to the end (if not there yet), then computes the metrics and the summary
   // (RunResult::summary, summary.json's text) and, when opt.write_files, writes opt.out_dir.
