@@ -159,6 +159,7 @@ class SingleLiftCore {
       return std::unique_ptr<Controller>(std::move(c));
     }};
     run_ = std::make_unique<io::RunSession>(*scenario_, std::move(opt));
+    run_->begin_tick();
     p0_ = run_->truth(0).p;
     steps_ = 0;
     reason_.clear();
@@ -170,7 +171,7 @@ class SingleLiftCore {
     const Vec3 u(a[0], a[1], a[2]);
     const Vec3 F = o_.acceleration ? Vec3(m_tot_ * (u - g_ * Vec3::UnitZ())) : u;
     act_->set(F);
-    run_->step_control();
+    run_->step_control(true);
     ++steps_;
     observe(obs);
     terminated = truncated = false;
@@ -275,6 +276,7 @@ class CoopCore {
       });
     }
     run_ = std::make_unique<io::RunSession>(*scenario_, std::move(opt));
+    run_->begin_tick();
     target_ = run_->load_position() + o_.target_offset;
     steps_ = 0;
     reason_.clear();
@@ -289,7 +291,7 @@ class CoopCore {
           o_.acceleration ? Vec3(share_[static_cast<std::size_t>(k)] * (u - g * Vec3::UnitZ()))
                           : u);
     }
-    run_->step_control();
+    run_->step_control(true);
     ++steps_;
     observe(obs);
     terminated = truncated = false;

@@ -179,3 +179,33 @@ def test_bad_vector_and_team_actions():
         slung.envs.make("SlungSingleLift-v0", scenario="ch5_transport")
     with pytest.raises(TypeError, match="unknown option"):
         slung.envs.make("SlungSingleLift-v0", w_nothing=1)
+
+
+@pytest.mark.parametrize("term", ["w_p", "w_v", "w_swing", "w_rate", "w_u"])
+def test_reward_is_the_documented_sum(term):
+    # One weight at a time: the reward is -dt times that term, computed here from the returned
+    # observation (perfect sensors: the measurement is the truth at the same instant; float32).
+    weights = {k: 0.0 for k in ("w_p", "w_v", "w_swing", "w_rate", "w_u")}
+    weights[term] = 1.0
+    env = slung.envs.make("SlungSingleLift-v0", **weights)
+    env.reset(seed=0)
+    m, g, dt = env._core.total_mass, env._core.g, 0.01
+    rng = np.random.default_rng(1)
+    checked = 0
+    for k in range(300):
+        a = np.array([0.2 * m * g * np.sin(0.05 * k), 0.1 * m * g * np.cos(0.03 * k),
+                      -m * g * (1 + 0.05 * rng.random())])
+        obs, r, te, tr, _ = env.step(a.astype(np.float32))
+        assert not te
+        o = obs.astype(np.float64)
+        expected = {
+            "w_p": np.sum((o[0:3] - o[10:13]) ** 2),
+            "w_v": np.sum((o[3:6] - o[13:16]) ** 2),
+            "w_swing": np.sum(o[6:8] ** 2),
+            "w_rate": np.sum(o[8:10] ** 2),
+            "w_u": np.sum(((a.astype(np.float32).astype(np.float64) + [0, 0, m * g]) / (m * g)) ** 2),
+        }[term]
+        if k > 50 and expected > 1e-4:
+            assert -r / dt == pytest.approx(expected, rel=2e-3, abs=1e-6), (k, term)
+            checked += 1
+    assert checked > 100

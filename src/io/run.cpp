@@ -272,9 +272,15 @@ RunSession::~RunSession() = default;
 long RunSession::step(long n) {
   return impl_->visit([&](auto& sim) { return impl_->advance(sim, n, false); });
 }
-long RunSession::step_control() {
-  return impl_->visit(
-      [&](auto& sim) { return impl_->advance(sim, std::numeric_limits<long>::max(), true); });
+void RunSession::begin_tick() {
+  impl_->visit([](auto& sim) { sim.begin_tick(); });
+}
+long RunSession::step_control(bool sense_ahead) {
+  return impl_->visit([&](auto& sim) {
+    const long n = impl_->advance(sim, std::numeric_limits<long>::max(), true);
+    if (sense_ahead && !impl_->finished && !sim.done()) sim.begin_tick();
+    return n;
+  });
 }
 bool RunSession::finished() const {
   return impl_->finished;

@@ -42,8 +42,12 @@ class RunSession {
   // the end of the scenario, at the first failure (error()) or at a stop request.
   long step(long n);
   // Steps through control periods: returns after the first physics step that ends one (or at
-  // the end / failure). The env API steps exactly one control period per call.
-  long step_control();
+  // the end / failure). The env API steps exactly one control period per call; with
+  // sense_ahead the next tick's sensing and radio are done too (Simulation::begin_tick), so the
+  // measurements are those the agents act on at the next control update, at t().
+  long step_control(bool sense_ahead = false);
+  // The current tick's sensing and radio now (Simulation::begin_tick), before the next step.
+  void begin_tick();
   bool finished() const;  // the end was reached (and its row logged) or the run failed
   bool failed() const;
   const std::string& error() const;

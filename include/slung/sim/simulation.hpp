@@ -98,8 +98,18 @@ class Simulation {
   // One physics step with the scheduled sensing, radio and control at its start. Returns an
   // error message when the state went non-finite or an invariant broke.
   std::optional<std::string> step() {
-    tick();
+    begin_tick();
+    begun_ = false;
+    control();
     return plant_.advance();
+  }
+  // The start of the current tick only: plant.begin_tick(), the agents' sensing and the radio
+  // (a no-op when already done); the next step() goes on from there with the control update.
+  // An environment calls it so that what the agent will act on is measured before it returns.
+  void begin_tick() {
+    if (begun_) return;
+    begun_ = true;
+    sense();
   }
 
   bool done() const { return plant_.tick() >= plant_.dividers().total_steps; }
@@ -160,7 +170,7 @@ class Simulation {
     for (int i = 0; i < out.n_events; ++i) plant_.on_event(k, out.events[idx(i)]);
   }
 
-  void tick() {
+  void sense() {
     const long k = plant_.tick();
     const SchedulerDividers d = plant_.dividers();
     const double t = plant_.time();
@@ -173,6 +183,12 @@ class Simulation {
       agents_[v].sense(t, x, sensor_tick);
     }
     if (plant_.radio_every_tick()) deliver_all();
+  }
+
+  void control() {
+    const long k = plant_.tick();
+    const SchedulerDividers d = plant_.dividers();
+    const double t = plant_.time();
     if (k % d.control_every != 0) return;
     const double dtc = static_cast<double>(d.control_every) * plant_.dt();
     for (std::size_t v = 0; v < agents_.size(); ++v) {
@@ -197,6 +213,7 @@ class Simulation {
   std::vector<const Controller*> team_;
   std::unique_ptr<Monitor> monitor_;
   ControlOutput out_;
+  bool begun_ = false;  // begin_tick() ran for the current tick
 };
 
 }  // namespace slung
