@@ -52,41 +52,38 @@ def main():
             ok = False
             print(f"conformance {label}: FAIL {e}")
 
+    # Random actions until each episode ends; per env kind: a reset, a step returning
+    # (obs dict or array, rewards, terminated, truncated, info) and how to read them.
     env = slung.envs.make("SlungSingleLift-v0")
     env.action_space.seed(0)
-    ends, steps, nan = collections.Counter(), [], 0
-    for ep in range(args.episodes):
-        env.reset(seed=ep)
-        for k in range(100000):
-            obs, r, te, tr, info = env.step(env.action_space.sample())
-            nan += int(not (np.all(np.isfinite(obs)) and np.isfinite(r)))
-            if te or tr:
-                ends["terminated: " + info["reason"] if te else "truncated"] += 1
-                steps.append(k + 1)
-                break
-    print(f"random SlungSingleLift-v0: {args.episodes} episodes, steps min/median/max "
-          f"{min(steps)}/{int(np.median(steps))}/{max(steps)}, NaN values {nan}, ended: "
-          + "; ".join(f"{v} x {k}" for k, v in ends.most_common()))
-    ok &= nan == 0
-
     team = slung.envs.make("SlungCoopTransport-v0", n=3)
     for a in team.possible_agents:
         team.action_space(a).seed(1)
-    ends, steps, nan = collections.Counter(), [], 0
-    for ep in range(args.episodes):
-        team.reset(seed=ep)
-        for k in range(100000):
-            obs, rew, te, tr, info = team.step({a: team.action_space(a).sample() for a in team.agents})
-            nan += sum(int(not (np.all(np.isfinite(obs[a])) and np.isfinite(rew[a]))) for a in obs)
-            if any(te.values()) or any(tr.values()):
-                i0 = info["uav1"]
-                ends["terminated: " + i0["reason"] if any(te.values()) else "truncated"] += 1
-                steps.append(k + 1)
-                break
-    print(f"random SlungCoopTransport-v0 n=3: {args.episodes} episodes, steps min/median/max "
-          f"{min(steps)}/{int(np.median(steps))}/{max(steps)}, NaN values {nan}, ended: "
-          + "; ".join(f"{v} x {k}" for k, v in ends.most_common()))
-    ok &= nan == 0
+    kinds = (
+        ("SlungSingleLift-v0", env, lambda: env.step(env.action_space.sample()),
+         lambda o, r: [(o, r)], lambda te, tr, i: (te, tr, i.get("reason"))),
+        ("SlungCoopTransport-v0 n=3", team,
+         lambda: team.step({a: team.action_space(a).sample() for a in team.agents}),
+         lambda o, r: [(o[a], r[a]) for a in o],
+         lambda te, tr, i: (any(te.values()), any(tr.values()), i["uav1"].get("reason"))),
+    )
+    for label, e, step, pairs, ended in kinds:
+        ends, steps, nan = collections.Counter(), [], 0
+        for ep in range(args.episodes):
+            e.reset(seed=ep)
+            for k in range(100000):
+                obs, rew, te, tr, info = step()
+                nan += sum(int(not (np.all(np.isfinite(o)) and np.isfinite(r)))
+                           for o, r in pairs(obs, rew))
+                te, tr, reason = ended(te, tr, info)
+                if te or tr:
+                    ends["terminated: " + reason if te else "truncated"] += 1
+                    steps.append(k + 1)
+                    break
+        print(f"random {label}: {args.episodes} episodes, steps min/median/max "
+              f"{min(steps)}/{int(np.median(steps))}/{max(steps)}, NaN values {nan}, ended: "
+              + "; ".join(f"{v} x {k}" for k, v in ends.most_common()))
+        ok &= nan == 0
     return 0 if ok else 1
 
 

@@ -473,6 +473,8 @@ RunResult RunSession::finish(const RunOptions& opt) {
 }
 
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
+  // An output folder that cannot be made fails before the run, not after it.
+  if (opt.write_files) fs::create_directories(opt.out_dir);
   RunSession run(s);
   Progress bar(opt.progress);
   const long total = run.total_steps();
