@@ -21,11 +21,6 @@ namespace {
 
 using slung::io::resolve_scenario;
 
-double duration_of(const slung::scenario::Scenario& sc) {
-  if (sc.family == "recovery") return sc.recovery.rates.duration;
-  return sc.family == "multibody" ? sc.multibody.rates.duration : sc.single_lift.rates.duration;
-}
-
 // One HTML file from run folders; default DIR/report.html for one, ./report.html for several.
 int cmd_report(const std::vector<std::string>& dirs, std::string out) {
   if (out.empty())
@@ -52,7 +47,7 @@ int cmd_run(const std::string& file, std::string out, long long seed,
   fmt::print(
       "wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
       "{:.2f} s\n",
-      out, res.physics_steps, duration_of(sc), res.wall_time_s);
+      out, res.physics_steps, slung::scenario::duration(sc), res.wall_time_s);
   return report ? cmd_report({out}, "") : 0;
 }
 
@@ -220,7 +215,8 @@ int main(int argc, char** argv) {
     }
     if (val->parsed()) {
       const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets);
-      fmt::print("{}: ok ({}, {}, {} s)\n", sc.file, sc.name, sc.family, duration_of(sc));
+      fmt::print("{}: ok ({}, {}, {} s)\n", sc.file, sc.name, sc.family,
+                 slung::scenario::duration(sc));
       return 0;
     }
     return cmd_list();

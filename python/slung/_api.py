@@ -59,19 +59,8 @@ def _scenario(scenario_or_name, seed=None):
     if isinstance(scenario_or_name, _slung.Scenario):
         if seed is None or int(seed) == scenario_or_name.seed:
             return scenario_or_name
-        # The same file and overrides with another seed: the resolved YAML, re-read.
-        return _reload_with_seed(scenario_or_name, _seed(seed))
+        return _slung._with_seed(scenario_or_name, _seed(seed))
     return load(scenario_or_name, seed=seed)
-
-
-def _reload_with_seed(sc, seed):
-    import tempfile
-
-    with tempfile.TemporaryDirectory() as d:
-        p = os.path.join(d, f"{sc.name}.yaml")
-        with open(p, "w") as f:
-            f.write(sc.yaml)
-        return _slung._load(p, [], seed)
 
 
 class Result:
@@ -128,8 +117,9 @@ def run(scenario_or_name, seed: int | None = None, out: str | os.PathLike | None
     """
     sc = _scenario(scenario_or_name, seed)
     o = "" if out is None else os.fspath(out)
-    ok, error, summary, metrics, log, _ = _slung._run(sc, o)
-    return Result(ok, error, summary, metrics, log, out=o or None)
+    s = _slung._Session(sc, {}, True)
+    ok, error, summary, metrics = s.finish(o)
+    return Result(ok, error, summary, metrics, s.take_log(), out=o or None)
 
 
 class Simulation:

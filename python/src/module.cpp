@@ -30,14 +30,16 @@ namespace {
 
 using scenario::Scenario;
 
-int vehicles_of(const Scenario& s) {
-  if (s.family == "recovery") return 2;
-  if (s.family == "multibody") return static_cast<int>(s.multibody.uavs.size());
-  return 1;
-}
-double duration_of(const Scenario& s) {
-  if (s.family == "recovery") return s.recovery.rates.duration;
-  return s.family == "multibody" ? s.multibody.rates.duration : s.single_lift.rates.duration;
+// Columns as numpy float64 arrays by name, without a copy: each array owns its vector.
+pyb::dict columns_to_numpy(io::Series s) {
+  pyb::dict d;
+  for (std::size_t i = 0; i < s.names.size(); ++i) {
+    const auto n = static_cast<pyb::ssize_t>(s.cols[i].size());
+    auto* col = new std::vector<double>(std::move(s.cols[i]));
+    pyb::capsule owner(col, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+    d[pyb::str(s.names[i])] = pyb::array_t<double>(n, col->data(), owner);
+  }
+  return d;
 }
 
 // A Python object kept by C++ code that may outlive the call that gave it: released with the GIL.
@@ -58,7 +60,7 @@ class Session {
     io::SessionOptions opt;
     opt.record_log = record_log;
     opt.stop = stop_;
-    const int n = vehicles_of(*scenario_);
+    const int n = scenario::vehicle_count(*scenario_);
     opt.controllers.resize(static_cast<std::size_t>(n));
     for (auto item : controllers) {
       const int k = item.first.cast<int>();
@@ -95,15 +97,10 @@ class Session {
     }
     return pyb::make_tuple(r.ok, r.error, r.summary, r.metrics);
   }
-  pyb::dict log() const {
-    const io::Series& s = run_->series();
-    pyb::dict d;
-    for (std::size_t i = 0; i < s.names.size(); ++i) {
-      const std::vector<double>& c = s.cols[i];
-      d[pyb::str(s.names[i])] = pyb::array_t<double>(static_cast<pyb::ssize_t>(c.size()), c.data());
-    }
-    return d;
-  }
+  // The log so far (copies), or after finish() the log itself (no copy; the session's is then
+  // empty).
+  pyb::dict log() const { return columns_to_numpy(run_->series()); }
+  pyb::dict take_log() { return columns_to_numpy(run_->release_series()); }
   pyb::dict truth(int k) {
     const PlatformTruth x = run_->truth(k);
     pyb::dict d;
@@ -179,8 +176,10 @@ PYBIND11_MODULE(_slung, m) {
       .def_readonly("family", &scenario::Scenario::family)
       .def_readonly("file", &scenario::Scenario::file)
       .def_readonly("seed", &scenario::Scenario::seed)
-      .def_property_readonly("vehicles", [](const scenario::Scenario& s) { return vehicles_of(s); })
-      .def_property_readonly("duration", [](const scenario::Scenario& s) { return duration_of(s); })
+      .def_property_readonly("vehicles",
+                             [](const scenario::Scenario& s) { return scenario::vehicle_count(s); })
+      .def_property_readonly("duration",
+                             [](const scenario::Scenario& s) { return scenario::duration(s); })
       .def_property_readonly("yaml",
                              [](const scenario::Scenario& s) { return scenario::resolved_yaml(s); })
       .def("__repr__", [](const scenario::Scenario& s) {
@@ -194,6 +193,12 @@ PYBIND11_MODULE(_slung, m) {
             scenario::load_scenario(io::resolve_scenario(arg), sets, seed));
       },
       "name_or_path"_a, "overrides"_a, "seed"_a);
+  m.def(
+      "_with_seed",
+      [](const scenario::Scenario& s, std::uint64_t seed) {
+        return std::make_shared<scenario::Scenario>(scenario::with_seed(s, seed));
+      },
+      "scenario"_a, "seed"_a);
 
   pyb::class_<VehicleMeasurement>(m, "Measurement",
                                   "What one vehicle's agent knows ({n} NED, SI units)")
@@ -266,6 +271,7 @@ PYBIND11_MODULE(_slung, m) {
       .def("step_control", &Session::step_control)
       .def("finish", &Session::finish, "out"_a)
       .def("log", &Session::log)
+      .def("take_log", &Session::take_log)
       .def("truth", &Session::truth, "k"_a)
       .def("load_position", [](Session& s) { return Vec3(s.run().load_position()); })
       .def("measurement", [](Session& s, int k) { return s.run().measurement(k); })
@@ -279,32 +285,6 @@ PYBIND11_MODULE(_slung, m) {
       .def_property_readonly("dt", [](Session& s) { return s.run().dt(); })
       .def_property_readonly("control_every", [](Session& s) { return s.run().control_every(); })
       .def_property_readonly("vehicles", [](Session& s) { return s.run().vehicles(); });
-
-  // slung.run: the CLI's driver (io::run_scenario), without the GIL.
-  m.def(
-      "_run",
-      [](const scenario::Scenario& s, const std::string& out) {
-        io::RunSession run(s);
-        io::RunResult r;
-        {
-          pyb::gil_scoped_release nogil;
-          io::RunOptions opt;
-          opt.out_dir = out;
-          opt.write_files = !out.empty();
-          r = run.finish(opt);
-        }
-        // The columns become numpy arrays without a copy (each owns its vector).
-        pyb::dict log;
-        io::Series ser = run.release_series();
-        for (std::size_t i = 0; i < ser.names.size(); ++i) {
-          auto* col = new std::vector<double>(std::move(ser.cols[i]));
-          pyb::capsule owner(col, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-          log[pyb::str(ser.names[i])] =
-              pyb::array_t<double>(static_cast<pyb::ssize_t>(col->size()), col->data(), owner);
-        }
-        return pyb::make_tuple(r.ok, r.error, r.summary, r.metrics, log, r.physics_steps);
-      },
-      "scenario"_a, "out"_a);
 
   // Sweeps (python/slung/sweep.py): one seed as `slung sweep` runs it, and sweep.json from the
   // runs a front end gathered (Dask tasks, threads), and slung merge.

@@ -250,3 +250,16 @@ def test_gil_is_released_while_cpp_steps():
     # With the GIL held through the C++ run this thread would count for at most a switch
     # interval (5 ms) of it; released, it counts through most of the run.
     assert spins > 0.2 * rate * wall, (spins, rate, wall)
+
+
+def test_another_seed_for_a_loaded_scenario():
+    # ch3_step_rtk has sensor noise: the seed shows in the log.
+    s = slung.load("ch3_step_rtk")
+    a = slung.run(s, seed=5)
+    b = slung.run("ch3_step_rtk", seed=5)
+    assert a.summary["seed"] == 5
+    for n in b.log:
+        assert np.array_equal(a.log[n], b.log[n]), n
+    assert not np.array_equal(a.log["uav1.nav.p.x"], slung.run(s).log["uav1.nav.p.x"])
+    # The loaded scenario itself keeps its seed (its resolved tree is not shared).
+    assert s.seed == 1 and "seed: 1" in s.yaml and "seed: 5" in slung.Simulation(s, seed=5).scenario.yaml

@@ -330,4 +330,24 @@ std::string resolved_yaml(const Scenario& s) {
   return std::string(e.c_str()) + "\n";
 }
 
+Scenario with_seed(const Scenario& s, std::uint64_t seed) {
+  Scenario out = s;
+  out.seed = seed;
+  // A YAML::Node copy shares the tree and assigning to it writes through: rebind to a clone.
+  out.resolved.reset(YAML::Clone(s.resolved));
+  out.resolved["sim"]["seed"] = seed;
+  return out;
+}
+
+double duration(const Scenario& s) {
+  if (s.family == "recovery") return s.recovery.rates.duration;
+  return s.family == "multibody" ? s.multibody.rates.duration : s.single_lift.rates.duration;
+}
+
+int vehicle_count(const Scenario& s) {
+  if (s.family == "recovery") return static_cast<int>(s.recovery.uavs.size());
+  if (s.family == "multibody") return static_cast<int>(s.multibody.uavs.size());
+  return 1;
+}
+
 }  // namespace slung::scenario

@@ -34,4 +34,12 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
 // Resolved scenario as YAML text.
 std::string resolved_yaml(const Scenario& s);
 
+// The same scenario with another seed (its resolved tree a copy that records it), as
+// load_scenario(file, overrides, seed) would give.
+Scenario with_seed(const Scenario& s, std::uint64_t seed);
+
+// The family's simulated duration (s) and number of vehicles.
+double duration(const Scenario& s);
+int vehicle_count(const Scenario& s);
+
 }  // namespace slung::scenario
