@@ -27,6 +27,11 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)  # the command line only
+# MCAP chunk compression (zstd, lz4 frames) and its CRC-32 (zlib): slung::io only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLUNG_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(SLUNG_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(ZLIB REQUIRED)
 
 add_library(slung_warnings INTERFACE)
 target_compile_options(slung_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -81,13 +86,15 @@ file(GLOB SLUNG_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(slung_io STATIC ${SLUNG_IO_SOURCES})
 target_include_directories(slung_io PUBLIC ${SLUNG_INCLUDE_DIRS})
 target_link_libraries(slung_io PUBLIC slung_scenario nlohmann_json::nlohmann_json fmt::fmt
-                      Threads::Threads PRIVATE ${SLUNG_WARNINGS})
+                      Threads::Threads
+                      PRIVATE PkgConfig::SLUNG_ZSTD PkgConfig::SLUNG_LZ4 ZLIB::ZLIB ${SLUNG_WARNINGS})
+target_compile_definitions(slung_io PRIVATE SLUNG_VERSION="${PROJECT_VERSION}")
 
 # Offline HTML report (slung report): run data injected into the viewer template (web/,
 # bundled below into share/slung/report-template.html).
 add_library(slung_report STATIC src/report/report.cpp)
 target_include_directories(slung_report PUBLIC ${SLUNG_INCLUDE_DIRS})
-target_link_libraries(slung_report PUBLIC nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(slung_report PUBLIC slung_io nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE ${SLUNG_WARNINGS})
 
 # Only in the installed package's targets: lets programs built against an installed slung find

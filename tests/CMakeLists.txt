@@ -8,7 +8,8 @@ file(GLOB SLUNG_TEST_SOURCES CONFIGURE_DEPENDS test_*.cpp)
 list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/test_controller_contract.cpp)
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
-target_link_libraries(slung_tests PRIVATE slung::io slung::report GTest::gtest_main slung_warnings)
+target_link_libraries(slung_tests PRIVATE slung::io slung::report GTest::gtest_main slung_warnings
+                      PkgConfig::SLUNG_ZSTD ZLIB::ZLIB)
 # The tests may read the source tree (test_scenario.cpp reads scenarios/ there, GoldenLogs the
 # recorded columns); the bundled scenarios through io::bundled_scenario_dir() are the build
 # tree's copies (build/share/slung).
@@ -45,6 +46,16 @@ add_test(NAME report_browser
          COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/report_test.mjs
                  $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/browser_tmp)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# MCAP output (docs/mcap.md): convert and run --mcap agree, bad input, failed writes
+# (tests/mcap/cli_test.sh); and the files read by independent npm readers (@mcap/core, the
+# ROS 2 CDR reader, Foxglove's schemas) and compared with log.csv (tests/mcap/check_mcap.mjs).
+add_test(NAME mcap_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap/cli_test.sh
+                               $<TARGET_FILE:slung> ${CMAKE_BINARY_DIR}/mcap_cli_tmp)
+add_test(NAME mcap_reader
+         COMMAND ${SLUNG_NODE} ${CMAKE_SOURCE_DIR}/tests/mcap/check_mcap.mjs $<TARGET_FILE:slung>
+                 ${CMAKE_BINARY_DIR}/mcap_reader_tmp)
+set_tests_properties(mcap_reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # Install, move the prefix, use it from elsewhere: the installed slung, pkg-config and
 # find_package(slung) (tests/install_test.sh); and no source path in the slung binary.

@@ -86,7 +86,7 @@ export PKG_CONFIG_PATH=$P/lib/pkgconfig
 flags=$(pkg-config --cflags --libs slung) || bad "pkg-config --cflags --libs slung failed"
 echo "$flags"
 grep -q -- "-DEIGEN_RUNTIME_NO_MALLOC" <<< "$flags" || bad "pkg-config: no EIGEN_RUNTIME_NO_MALLOC"
-grep -q -- "-lslung_io -lslung_report -lslung_scenario -lslung_core" <<< "$flags" ||
+grep -q -- "-lslung_report -lslung_io -lslung_scenario -lslung_core" <<< "$flags" ||  # report reads logs with io
   bad "pkg-config: libraries out of order"
 datadir=$(pkg-config --variable=slung_datadir slung)
 [ -d "$datadir/scenarios" ] || bad "pkg-config slung_datadir $datadir has no scenarios"

@@ -1,5 +1,5 @@
 // slung command line: run, validate and list scenarios, seeded sweeps (sharded, merged), and
-// report on run folders.
+// report on run folders or convert them (MCAP).
 // Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
 #include <fmt/format.h>
 
@@ -8,6 +8,7 @@
 #include <iostream>
 #include <tuple>
 
+#include "slung/io/mcap_export.hpp"
 #include "slung/io/run.hpp"
 #include "slung/io/sweep.hpp"
 #include "slung/report/report.hpp"
@@ -34,20 +35,29 @@ int cmd_report(const std::vector<std::string>& dirs, std::string out) {
   return 0;
 }
 
+slung::io::mcap::Compression compression(const std::string& name) {
+  return slung::io::mcap::parse_compression(name).value_or(slung::io::mcap::Compression::kZstd);
+}
+
 int cmd_run(const std::string& file, std::string out, long long seed,
-            const std::vector<std::string>& sets, bool report) {
+            const std::vector<std::string>& sets, bool report, bool mcap,
+            const std::string& mcap_compression) {
   const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets, seed);
   if (out.empty()) out = (fs::path("runs") / sc.name).string();
-  const auto res = slung::io::run_scenario(sc, {out, true});
+  slung::io::RunOptions ro{out, true};
+  ro.mcap = mcap;
+  ro.mcap_compression = compression(mcap_compression);
+  const auto res = slung::io::run_scenario(sc, ro);
   if (!res.ok) {
     fmt::print(stderr, "slung: run failed: {}\n(partial output in {})\n", res.error, out);
     if (report) cmd_report({out}, "");
     return 1;
   }
   fmt::print(
-      "wrote {}/ (log.csv, summary.json, scenario.yaml): {} steps, {:.0f} s simulated in "
+      "wrote {}/ (log.csv, summary.json, scenario.yaml{}): {} steps, {:.0f} s simulated in "
       "{:.2f} s\n",
-      out, res.physics_steps, slung::scenario::duration(sc), res.wall_time_s);
+      out, mcap ? ", run.mcap" : "", res.physics_steps, slung::scenario::duration(sc),
+      res.wall_time_s);
   return report ? cmd_report({out}, "") : 0;
 }
 
@@ -73,6 +83,22 @@ int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
       opt.out_dir, shard, res.runs.size(), res.successes, 100 * res.success_rate,
       100 * res.wilson_low, 100 * res.wilson_high, failed, res.wall_time_s, res.jobs);
   return failed > 0 ? 1 : 0;
+}
+
+// DIR (a run folder) -> DIR/run.mcap, or out.
+int cmd_convert(const std::string& dir, const std::string& to, std::string out,
+                const std::string& comp) {
+  if (out.empty()) out = (fs::path(dir) / ("run." + to)).string();
+  slung::io::McapStats st;
+  try {
+    st = slung::io::convert_run_to_mcap(dir, out, {compression(comp)});
+  } catch (const slung::io::RunFolderError& e) {
+    fmt::print(stderr, "slung: convert: {}\n", e.what());
+    return 2;
+  }
+  fmt::print("wrote {}: {} messages on {} channels, {:.1f} MB, {:.2f} s\n", out, st.messages,
+             st.channels, static_cast<double>(st.bytes) / 1e6, st.seconds);
+  return 0;
 }
 
 // The shards' sweep.json -> OUT/sweep.json, as the unsharded sweep writes it.
@@ -138,6 +164,13 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "Override a scenario key: --set uav.mass=2.2 (repeatable)");
   bool with_report = false;
   run->add_flag("--report", with_report, "Also write OUT/report.html (see 'slung report')");
+  bool with_mcap = false;
+  std::string mcap_compression = "zstd";
+  run->add_flag("--mcap", with_mcap,
+                "Also write OUT/run.mcap (Foxglove, PlotJuggler, ROS 2: docs/mcap.md)");
+  run->add_option("--mcap-compression", mcap_compression, "Chunk compression of run.mcap")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))
+      ->default_str("zstd");
 
   CLI::App* val = app.add_subcommand("validate", "Check a scenario file without running it");
   val->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
@@ -173,6 +206,17 @@ int main(int argc, char** argv) {
   mrg->add_option("DIR", merge_dirs, "Shard folders, each with a sweep.json")->required();
   mrg->add_option("--out", merge_out, "Output folder")->required();
 
+  std::string convert_dir, convert_to, convert_out, convert_compression = "zstd";
+  CLI::App* cnv = app.add_subcommand(
+      "convert", "Write a run folder in another format: --to mcap writes DIR/run.mcap");
+  cnv->add_option("DIR", convert_dir, "Run folder (log.csv, summary.json, scenario.yaml)")
+      ->required();
+  cnv->add_option("--to", convert_to, "Output format")->required()->check(CLI::IsMember({"mcap"}));
+  cnv->add_option("--out", convert_out, "Output file (default DIR/run.mcap)");
+  cnv->add_option("--compression", convert_compression, "Chunk compression")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))
+      ->default_str("zstd");
+
   std::vector<std::string> report_dirs;
   std::string report_out;
   CLI::App* rep = app.add_subcommand(
@@ -186,11 +230,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // --help and --version print and exit 0; a bad command line is one line and exit 2.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    fmt::print(stderr, "slung: {}\n", e.what());
+    return 2;
   }
   try {
-    if (run->parsed()) return cmd_run(file, out, seed, sets, with_report);
+    if (run->parsed())
+      return cmd_run(file, out, seed, sets, with_report, with_mcap, mcap_compression);
+    if (cnv->parsed())
+      return cmd_convert(convert_dir, convert_to, convert_out, convert_compression);
     if (rep->parsed()) return cmd_report(report_dirs, report_out);
     if (swp->parsed()) {
       sweep_opt.out_dir = sweep_out;

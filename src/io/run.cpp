@@ -16,6 +16,8 @@
 #include <utility>
 
 #include "slung/control/controllers.hpp"
+#include "slung/io/atomic_file.hpp"
+#include "slung/io/mcap_export.hpp"
 #include "slung/io/session.hpp"
 
 namespace slung::io {
@@ -23,7 +25,10 @@ namespace slung::io {
 namespace fs = std::filesystem;
 
 std::string resolve_scenario(const std::string& arg) {
-  if (fs::exists(arg)) return arg;
+  // A file first; a folder of the same name (say the run folder of a bundled scenario, in the
+  // current folder) does not hide the bundled scenario.
+  std::error_code ec;
+  if (fs::exists(arg, ec) && !fs::is_directory(arg, ec)) return arg;
   const std::string dir = bundled_scenario_dir();
   if (dir.empty())
     throw scenario::ScenarioError(fmt::format(
@@ -33,7 +38,9 @@ std::string resolve_scenario(const std::string& arg) {
   const fs::path bundled = fs::path(dir) / (arg + ".yaml");
   if (fs::exists(bundled)) return bundled.string();
   const fs::path named = fs::path(dir) / arg;
-  if (fs::exists(named)) return named.string();
+  if (fs::is_regular_file(named, ec)) return named.string();
+  if (fs::is_directory(arg, ec))
+    throw scenario::ScenarioError(fmt::format("{}: is a folder, not a scenario file", arg));
   throw scenario::ScenarioError(
       fmt::format("{}: no such scenario file (nor a bundled scenario of that name; "
                   "see 'slung list')",
@@ -41,39 +48,6 @@ std::string resolve_scenario(const std::string& arg) {
 }
 
 namespace {
-
-// A file written under a temporary name and renamed into place by commit().
-class AtomicFile {
- public:
-  explicit AtomicFile(const fs::path& final_path)
-      : final_(final_path), tmp_(final_path.string() + ".tmp") {
-    f_ = std::fopen(tmp_.c_str(), "w");
-    if (!f_) throw std::runtime_error("cannot write " + tmp_.string());
-    std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
-  }
-  ~AtomicFile() {
-    if (f_) {
-      std::fclose(f_);
-      fs::remove(tmp_);
-    }
-  }
-  std::FILE* get() { return f_; }
-  void commit() {
-    if (std::fclose(f_) != 0) throw std::runtime_error("cannot write " + tmp_.string());
-    f_ = nullptr;
-    fs::rename(tmp_, final_);
-  }
-
- private:
-  fs::path final_, tmp_;
-  std::FILE* f_ = nullptr;
-};
-
-void write_text(const fs::path& p, const std::string& text) {
-  AtomicFile f(p);
-  std::fputs(text.c_str(), f.get());
-  f.commit();
-}
 
 class Progress {
  public:
@@ -131,8 +105,8 @@ struct EventLog {
   }
 };
 
-// summary.json objects of the recovery family: bodies, cables, runway, net, enums, outcome.
-void recovery_summary(const RecoverySim& sim, nlohmann::json& j) {
+// summary.json's "bodies" and "cables": what the run is made of (known before it starts).
+void describe(const RecoverySim& sim, const RecoverySimModel&, nlohmann::json& j) {
   using nlohmann::json;
   const RecoverySimModel& m = sim.model();
   j["bodies"] = json::object();
@@ -149,6 +123,40 @@ void recovery_summary(const RecoverySim& sim, nlohmann::json& j) {
         {"to", "net"},
         {"length_m", m.mb.cables[static_cast<std::size_t>(i)].length},
         {"kind", "rigid"}};
+}
+
+// md: the scenario's model (the world's own copy, sim.model(), names the bodies).
+void describe(const MultibodySim& sim, const MultibodySimModel& md, nlohmann::json& j) {
+  using nlohmann::json;
+  j["bodies"] = json::object();
+  for (std::size_t k = 0; k < md.uavs.size(); ++k)
+    j["bodies"]["uav" + std::to_string(k + 1)] = {{"mass_kg", md.uavs[k].params.mass},
+                                                  {"kind", "multirotor"}};
+  const BodySpec& lb = sim.model().mb.bodies[md.load];
+  j["bodies"]["load"] = {{"mass_kg", lb.mass},
+                         {"kind", lb.kind == BodyKind::kRigid ? "rigid_body" : "point_mass"}};
+  j["cables"] = json::object();
+  for (std::size_t i = 0; i < md.mb.cables.size(); ++i) {
+    const CableSpec& c = md.mb.cables[i];
+    j["cables"]["cable" + std::to_string(i + 1)] = {
+        {"from", sim.model().mb.bodies[c.body_a].name},
+        {"to", sim.model().mb.bodies[c.body_b].name},
+        {"length_m", c.length},
+        {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
+  }
+}
+
+void describe(const SingleLiftSim&, const SingleLiftModel& md, nlohmann::json& j) {
+  j["bodies"] = {{"uav1", {{"mass_kg", md.plant.m_c}, {"kind", "multirotor"}}},
+                 {"load", {{"mass_kg", md.plant.m_L}, {"kind", "point_mass"}}}};
+  j["cables"] = {
+      {"cable1", {{"from", "uav1"}, {"to", "load"}, {"length_m", md.plant.L}, {"kind", "rigid"}}}};
+}
+
+// summary.json objects of the recovery family: runway, net, enums, outcome.
+void recovery_summary(const RecoverySim& sim, nlohmann::json& j) {
+  using nlohmann::json;
+  const RecoverySimModel& m = sim.model();
   const VirtualRunway& rw = m.runway;
   const Vec3 rc = runway_recovery_point(rw);
   j["runway"] = {{"origin", {rw.origin.x(), rw.origin.y(), rw.origin.z()}},
@@ -192,6 +200,18 @@ struct RunSession::Impl {
   std::string error;
   bool finished = false;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  nlohmann::json description;           // summary.json's bodies and cables at the start
+  std::unique_ptr<McapRunWriter> mcap;  // streams run.mcap as the rows come (opt.mcap_file)
+
+  // summary.json's bodies and cables now (a released net's cables end at their release length).
+  void describe(nlohmann::json& j) const {
+    if (recovery)
+      io::describe(*recovery, sc.recovery, j);
+    else if (multi)
+      io::describe(*multi, sc.multibody, j);
+    else
+      io::describe(*single, sc.single_lift, j);
+  }
 
   template <class F>
   decltype(auto) visit(F&& f) {
@@ -214,6 +234,7 @@ struct RunSession::Impl {
       if (!std::isfinite(v)) return false;
     if (opt.record_log)
       for (std::size_t i = 0; i < row.size(); ++i) series.cols[i].push_back(row[i]);
+    if (mcap) mcap->add_row(row.data());
     return true;
   }
 
@@ -265,6 +286,10 @@ RunSession::RunSession(const scenario::Scenario& s, SessionOptions opt)
   m.row.assign(m.names.size(), 0.0);
   m.series.names = m.names;
   m.series.cols.assign(m.names.size(), {});
+  m.describe(m.description);
+  if (!m.opt.mcap_file.empty())
+    m.mcap = std::make_unique<McapRunWriter>(m.names, m.description, m.opt.mcap_file,
+                                             McapOptions{m.opt.mcap_compression}, true);
 }
 
 RunSession::~RunSession() = default;
@@ -350,7 +375,7 @@ void write_log(const fs::path& p, const Series& series) {
   std::string head;
   for (const std::string& n : series.names) head += (head.empty() ? "" : ",") + n;
   head += "\n";
-  std::fputs(head.c_str(), f.get());
+  f.write(head);
   fmt::memory_buffer line;
   const std::size_t rows = series.rows();
   for (std::size_t r = 0; r < rows; ++r) {
@@ -360,7 +385,7 @@ void write_log(const fs::path& p, const Series& series) {
       fmt::format_to(std::back_inserter(line), "{}", series.cols[i][r]);
     }
     line.push_back('\n');
-    std::fwrite(line.data(), 1, line.size(), f.get());
+    f.write(line.data(), line.size());
   }
   f.commit();
 }
@@ -376,6 +401,7 @@ RunResult RunSession::finish(const RunOptions& opt) {
   res.physics_steps = tick();
   using nlohmann::json;
   json j;
+  m.describe(j);
   const fs::path out(opt.out_dir);
   if (opt.write_files) {
     fs::create_directories(out);
@@ -396,22 +422,6 @@ RunResult RunSession::finish(const RunOptions& opt) {
     const MultibodySim& sim = *m.multi;
     const MultibodySimModel& md = s.multibody;
     integrator = md.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
-    j["bodies"] = json::object();
-    for (std::size_t k = 0; k < md.uavs.size(); ++k)
-      j["bodies"]["uav" + std::to_string(k + 1)] = {{"mass_kg", md.uavs[k].params.mass},
-                                                    {"kind", "multirotor"}};
-    const BodySpec& lb = sim.model().mb.bodies[md.load];
-    j["bodies"]["load"] = {{"mass_kg", lb.mass},
-                           {"kind", lb.kind == BodyKind::kRigid ? "rigid_body" : "point_mass"}};
-    j["cables"] = json::object();
-    for (std::size_t i = 0; i < md.mb.cables.size(); ++i) {
-      const CableSpec& c = md.mb.cables[i];
-      j["cables"]["cable" + std::to_string(i + 1)] = {
-          {"from", sim.model().mb.bodies[c.body_a].name},
-          {"to", sim.model().mb.bodies[c.body_b].name},
-          {"length_m", c.length},
-          {"kind", c.kind == CableKind::kRigid ? "rigid" : "elastic"}};
-    }
     j["pseudo_inverse_solves"] = sim.plant().workspace().fallback_solves;
     // Radio statistics per directed link (uavA->uavB).
     const Network& net = sim.state().net;
@@ -434,11 +444,6 @@ RunResult RunSession::finish(const RunOptions& opt) {
     const SingleLiftSim& sim = *m.single;
     const SingleLiftModel& md = s.single_lift;
     integrator = md.integrator == IntegratorKind::kRk4 ? "rk4" : "rk45";
-    j["bodies"] = {{"uav1", {{"mass_kg", md.plant.m_c}, {"kind", "multirotor"}}},
-                   {"load", {{"mass_kg", md.plant.m_L}, {"kind", "point_mass"}}}};
-    j["cables"] = {
-        {"cable1",
-         {{"from", "uav1"}, {"to", "load"}, {"length_m", md.plant.L}, {"kind", "rigid"}}}};
     if (md.integrator == IntegratorKind::kRk45) j["rk45"] = rk45_json(sim.state().rk45_stats);
     if (res.ok) {
       // The reference model's limits (the backstepping controller's, else the defaults).
@@ -466,8 +471,14 @@ RunResult RunSession::finish(const RunOptions& opt) {
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
   res.summary = j.dump(2) + "\n";
   if (opt.write_files) {
-    write_text(out / "summary.json", res.summary);
-    write_text(out / "scenario.yaml", scenario::resolved_yaml(s));
+    const std::string yaml = scenario::resolved_yaml(s);
+    write_text_file(out / "summary.json", res.summary);
+    write_text_file(out / "scenario.yaml", yaml);
+  }
+  // run.mcap: the same file `slung convert OUT --to mcap` makes from the folder.
+  if (m.mcap) {
+    m.mcap->finish(j, res.summary, opt.write_files ? scenario::resolved_yaml(s) : std::string());
+    m.mcap.reset();
   }
   return res;
 }
@@ -475,7 +486,12 @@ RunResult RunSession::finish(const RunOptions& opt) {
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   // An output folder that cannot be made fails before the run, not after it.
   if (opt.write_files) fs::create_directories(opt.out_dir);
-  RunSession run(s);
+  SessionOptions so;
+  if (opt.mcap && opt.write_files) {
+    so.mcap_file = (fs::path(opt.out_dir) / "run.mcap").string();
+    so.mcap_compression = opt.mcap_compression;
+  }
+  RunSession run(s, std::move(so));
   Progress bar(opt.progress);
   const long total = run.total_steps();
   while (!run.finished()) {

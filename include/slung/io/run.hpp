@@ -6,6 +6,7 @@
 #include <string>
 
 #include "slung/io/data_dir.hpp"  // bundled_scenario_dir()
+#include "slung/io/mcap.hpp"
 #include "slung/io/metrics.hpp"
 #include "slung/scenario/scenario.hpp"
 
@@ -15,6 +16,8 @@ struct RunOptions {
   std::string out_dir;
   bool progress = false;    // progress bar on stderr (only when it is a terminal)
   bool write_files = true;  // false: simulate and compute metrics only (sweeps)
+  bool mcap = false;        // also OUT/run.mcap (io/mcap_export.hpp, docs/mcap.md)
+  mcap::Compression mcap_compression = mcap::Compression::kZstd;
 };
 
 struct RunResult {

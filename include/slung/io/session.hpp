@@ -28,6 +28,10 @@ struct SessionOptions {
   ControllerOverrides controllers;    // per vehicle; empty entries keep the scenario's controller
   bool record_log = true;             // keep every log row in memory (series()); off in envs
   std::shared_ptr<StopRequest> stop;  // optional
+  // When set, the run's MCAP file (io/mcap_export.hpp), written as the rows come and
+  // completed by finish().
+  std::string mcap_file;
+  mcap::Compression mcap_compression = mcap::Compression::kZstd;
 };
 
 class RunSession {

@@ -1,0 +1,40 @@
+// A file written under a temporary name in its folder and renamed into place by commit(), so a
+// crash, a full disk or an exception never leaves a file that looks complete
+// (../shared/design/LOGS.md). Every write and the close are checked.
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace slung::io {
+
+class AtomicFile {
+ public:
+  // Opens FINAL.tmp for writing; throws std::runtime_error ("cannot write FILE: reason").
+  explicit AtomicFile(const std::filesystem::path& final_path);
+  // Not committed: closes and removes the temporary.
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::FILE* get() { return f_; }
+  // Checked writes: throw std::runtime_error on a short write (the temporary stays until the
+  // destructor removes it).
+  void write(const void* data, std::size_t n);
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  // Flushes and closes (checked), then renames the temporary to the final name.
+  void commit();
+  const std::filesystem::path& path() const { return final_; }
+
+ private:
+  [[noreturn]] void fail(const char* what);
+  std::filesystem::path final_, tmp_;
+  std::FILE* f_ = nullptr;
+};
+
+// text -> p through an AtomicFile.
+void write_text_file(const std::filesystem::path& p, const std::string& text);
+
+}  // namespace slung::io
