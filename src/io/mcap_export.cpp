@@ -1,5 +1,6 @@
 #include "slung/io/mcap_export.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -310,26 +311,26 @@ json tree_schema(const Node& n, const std::vector<std::string>& names) {
 using Buf = fmt::memory_buffer;
 
 void put_num(Buf& b, double v) {
-  fmt::format_to(std::back_inserter(b), "{}", v);
+  fmt::format_to(fmt::appender(b), FMT_COMPILE("{}"), v);
 }
 void put_vec(Buf& b, const Vec3& v) {
-  fmt::format_to(std::back_inserter(b), R"({{"x":{},"y":{},"z":{}}})", v.x(), v.y(), v.z());
+  fmt::format_to(fmt::appender(b), FMT_COMPILE(R"({{"x":{},"y":{},"z":{}}})"), v.x(), v.y(), v.z());
 }
 void put_quat(Buf& b, const Quat& q) {
-  fmt::format_to(std::back_inserter(b), R"({{"x":{},"y":{},"z":{},"w":{}}})", q.x(), q.y(), q.z(),
-                 q.w());
+  fmt::format_to(fmt::appender(b), FMT_COMPILE(R"({{"x":{},"y":{},"z":{},"w":{}}})"), q.x(), q.y(),
+                 q.z(), q.w());
 }
 void put_time(Buf& b, std::uint64_t ns) {
-  fmt::format_to(std::back_inserter(b), R"({{"sec":{},"nsec":{}}})", ns / 1000000000u,
+  fmt::format_to(fmt::appender(b), FMT_COMPILE(R"({{"sec":{},"nsec":{}}})"), ns / 1000000000u,
                  ns % 1000000000u);
 }
 void put_color(Buf& b, double r, double g, double bl, double a) {
-  fmt::format_to(std::back_inserter(b), R"({{"r":{},"g":{},"b":{},"a":{}}})", r, g, bl, a);
+  fmt::format_to(fmt::appender(b), FMT_COMPILE(R"({{"r":{},"g":{},"b":{},"a":{}}})"), r, g, bl, a);
 }
 void put_pose(Buf& b, const Vec3& p, const Quat& q) {
-  fmt::format_to(std::back_inserter(b), R"({{"position":)");
+  fmt::format_to(fmt::appender(b), R"({{"position":)");
   put_vec(b, p);
-  fmt::format_to(std::back_inserter(b), R"(,"orientation":)");
+  fmt::format_to(fmt::appender(b), R"(,"orientation":)");
   put_quat(b, q);
   b.push_back('}');
 }
@@ -373,9 +374,9 @@ std::string shape(const Vec3& p, const Quat& q, const Vec3& size, const std::arr
 std::string line_shape(int type, const std::vector<Vec3>& pts, double thickness,
                        const std::array<double, 4>& c) {
   Buf b;
-  fmt::format_to(std::back_inserter(b), R"({{"type":{},"pose":)", type);
+  fmt::format_to(fmt::appender(b), R"({{"type":{},"pose":)", type);
   put_pose(b, Vec3::Zero(), Quat::Identity());
-  fmt::format_to(std::back_inserter(b), R"(,"thickness":{},"scale_invariant":false,"points":[)",
+  fmt::format_to(fmt::appender(b), R"(,"thickness":{},"scale_invariant":false,"points":[)",
                  thickness);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (i) b.push_back(',');
@@ -397,18 +398,18 @@ std::string entity(std::uint64_t ns, const std::string& frame, const std::string
   Buf b;
   put(b, R"({"timestamp":)");
   put_time(b, ns);
-  fmt::format_to(std::back_inserter(b), R"(,"frame_id":{},"id":{},"lifetime":)", json(frame).dump(),
+  fmt::format_to(fmt::appender(b), R"(,"frame_id":{},"id":{},"lifetime":)", json(frame).dump(),
                  json(id).dump());
   put_time(b, 0);
-  fmt::format_to(std::back_inserter(b), R"(,"frame_locked":{},"metadata":[)", frame_locked);
+  fmt::format_to(fmt::appender(b), R"(,"frame_locked":{},"metadata":[)", frame_locked);
   for (std::size_t i = 0; i < metadata.size(); ++i) {
     if (i) b.push_back(',');
-    fmt::format_to(std::back_inserter(b), R"({{"key":{},"value":{}}})",
-                   json(metadata[i].first).dump(), json(metadata[i].second).dump());
+    fmt::format_to(fmt::appender(b), R"({{"key":{},"value":{}}})", json(metadata[i].first).dump(),
+                   json(metadata[i].second).dump());
   }
   b.push_back(']');
   const auto list = [&b](const char* name, const std::vector<std::string>& items) {
-    fmt::format_to(std::back_inserter(b), R"(,"{}":[)", name);
+    fmt::format_to(fmt::appender(b), R"(,"{}":[)", name);
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (i) b.push_back(',');
       put(b, items[i]);
@@ -884,8 +885,8 @@ struct McapRunWriter::Impl {
       b.clear();
       put(b, R"({"timestamp":)");
       put_time(b, ens);
-      fmt::format_to(std::back_inserter(b),
-                     R"(,"level":{},"message":{},"name":{},"file":"","line":0}})", level,
+      fmt::format_to(fmt::appender(b), R"(,"level":{},"message":{},"name":{},"file":"","line":0}})",
+                     level,
                      json(text(e, "what")).dump(-1, ' ', false, json::error_handler_t::replace),
                      json(kind).dump(-1, ' ', false, json::error_handler_t::replace));
       send_json(events_log_ch, ens);
