@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -541,7 +542,8 @@ struct McapRunWriter::Impl {
   std::deque<std::vector<double>> queue;
   std::vector<double> block;
   bool closing = false;
-  std::exception_ptr error;
+  std::exception_ptr error;         // the first failure (read after the worker has ended)
+  std::atomic<bool> failed{false};  // the same, for the producer while the worker runs
   static constexpr std::size_t kBlockRows = 64, kMaxBlocks = 256;
 
   Impl(const std::vector<std::string>& cols, const json& description, const fs::path& out,
@@ -821,6 +823,7 @@ struct McapRunWriter::Impl {
           for (std::size_t r = 0; r + width <= blk.size(); r += width) encode(blk.data() + r);
       } catch (...) {
         error = std::current_exception();
+        failed = true;
       }
       lock.lock();
     }
@@ -832,6 +835,7 @@ struct McapRunWriter::Impl {
         for (std::size_t r = 0; r + width <= block.size(); r += width) encode(block.data() + r);
       } catch (...) {
         error = std::current_exception();
+        failed = true;
       }
       block.clear();
       return;
@@ -843,7 +847,7 @@ struct McapRunWriter::Impl {
     ready.notify_one();
   }
   void add_row(const double* row) {
-    if (error) return;
+    if (failed) return;  // a write failed: finish() reports it
     if (block.capacity() == 0) block.reserve(kBlockRows * width);
     block.insert(block.end(), row, row + width);
     if (block.size() >= kBlockRows * width) hand_over();
