@@ -75,6 +75,21 @@ TEST(RosFrames, PitchUpAndRollRightWingDown) {
   EXPECT_GE(q.w(), 0.0);
 }
 
+TEST(RosFrames, EulerAnglesBecomeRollMinusPitchAndNinetyMinusYaw) {
+  // NED/FRD (roll, pitch, yaw) is ENU/FLU (roll, -pitch, 90 deg - yaw): heading is measured
+  // from north towards east in NED and from east towards north in ENU; nose-up pitch is
+  // positive about FRD's right axis and negative about FLU's left axis; right-wing-down roll is
+  // positive about the forward axis in both.
+  for (const double r : {-40.0, 0.0, 7.0, 33.0})
+    for (const double p : {-60.0, -5.0, 0.0, 25.0, 80.0})
+      for (const double y : {-170.0, -90.0, 0.0, 12.0, 135.0}) {
+        const Quat q = io::ros::euler_ned_to_enu_flu(r * kDeg, p * kDeg, y * kDeg);
+        const Mat3 expected = rotation_zyx(r * kDeg, -p * kDeg, (90 - y) * kDeg);
+        EXPECT_LT((q.toRotationMatrix() - expected).norm(), 1e-12) << r << " " << p << " " << y;
+        EXPECT_GE(q.w(), 0.0);
+      }
+}
+
 TEST(Cdr, StringsCountTheirNulAndDoublesAlignToEight) {
   std::vector<std::uint8_t> b;
   io::cdr::Writer w(b);

@@ -1577,26 +1577,35 @@ async function checkFile(label, run, file, compression) {
 }
 
 // The hand check: uav1 at the first row, NED as logged and ENU as written.
-function handCheck(label, run, ctx) {
-  const t = ctx.topics && ctx.topics.get('/uav1/pose');
-  if (!t || !t.msgs.length) return;
+// One pose printed for a check by hand: the logged NED pose of `body` at row `row`, the pose the
+// file carries, and the ENU/FLU Euler angles read off its quaternion next to the rule
+// (roll, pitch, yaw)_ENU = (roll, -pitch, 90 deg - yaw)_NED.
+function handCheck(label, run, ctx, body = 'uav1', topic = '/uav1/pose', row = 0) {
+  const t = ctx.topics && ctx.topics.get(topic);
+  if (!t || !t.msgs[row]) return;
   const s = ctx.stream.schemas.get(t.ch.schemaId);
   const msg = new ros2ser.MessageReader(
     rosmsg.parse(Buffer.from(s.data).toString('utf8'), { ros2: true }),
-  ).readMessage(t.msgs[0].data);
+  ).readMessage(t.msgs[row].data);
   const c = run.col;
   const deg = (r) => ((r * 180) / Math.PI).toFixed(6);
   const p = msg.pose.position;
   const q = msg.pose.orientation;
+  const [roll, pitch, yaw] = ['roll', 'pitch', 'yaw'].map((k) => c[`${body}.att.${k}`][row]);
   console.log(
-    `     ${label} hand check, uav1 at t = ${c.t[0]} s: NED p = (${c['uav1.p.x'][0]}, ${c['uav1.p.y'][0]}, ${c['uav1.p.z'][0]}) m, ` +
-      `roll/pitch/yaw = ${deg(c['uav1.att.roll'][0])}/${deg(c['uav1.att.pitch'][0])}/${deg(c['uav1.att.yaw'][0])} deg`,
+    `     ${label} hand check, ${body} at t = ${c.t[row]} s: NED p = (${c[`${body}.p.x`][row]}, ${c[`${body}.p.y`][row]}, ${c[`${body}.p.z`][row]}) m, ` +
+      `roll/pitch/yaw = ${deg(roll)}/${deg(pitch)}/${deg(yaw)} deg`,
   );
-  // Heading of the body x axis in ENU, from the written quaternion.
-  const fwd = qrot([q.w, q.x, q.y, q.z], [1, 0, 0]);
+  // ZYX Euler angles of the written quaternion (ENU world, FLU body).
+  const [w, x, y, z] = [q.w, q.x, q.y, q.z];
+  const eRoll = Math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  const ePitch = Math.asin(Math.max(-1, Math.min(1, 2 * (w * y - z * x))));
+  const eYaw = Math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  const wrap = (a) => Math.atan2(Math.sin(a), Math.cos(a));
   console.log(
-    `     ${label}   -> /uav1/pose ENU p = (${p.x}, ${p.y}, ${p.z}) m, q (x,y,z,w) = (${q.x}, ${q.y}, ${q.z}, ${q.w}); ` +
-      `nose along ENU (${fwd.map((v) => v.toFixed(6)).join(', ')}), ENU yaw ${deg(Math.atan2(fwd[1], fwd[0]))} deg = 90 - NED yaw`,
+    `     ${label}   -> ${topic} ENU p = (${p.x}, ${p.y}, ${p.z}) m, q (x,y,z,w) = (${q.x}, ${q.y}, ${q.z}, ${q.w}); ` +
+      `ENU roll/pitch/yaw ${deg(eRoll)}/${deg(ePitch)}/${deg(eYaw)} deg; rule (roll, -pitch, 90 - yaw) = ` +
+      `${deg(roll)}/${deg(-pitch)}/${deg(wrap(Math.PI / 2 - yaw))} deg`,
   );
 }
 
@@ -1725,6 +1734,11 @@ if (argv[0] === '--file') {
       continue;
     const ctx = await checkFile(c.name, run, path.join(dirs[c.name], 'run.mcap'), c.compression);
     if (c.name === 'ch3_step') handCheck(c.name, run, ctx);
+    if (c.name === 'ch8_recovery') {
+      const mid = Math.floor(run.ns.length / 2);
+      handCheck(c.name, run, ctx, 'fw', '/fixed_wing/pose', mid);
+      handCheck(c.name, run, ctx, 'uav2', '/uav2/pose', mid);
+    }
   }
 }
 
