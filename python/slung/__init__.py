@@ -15,14 +15,15 @@ Frames are NED ({n}: x north, y east, z down), SI units, as in LOGS.md.
 import os as _os
 
 from . import _slung
-from .errors import RunError, ScenarioError
-from ._api import Result, Simulation, load, run, scenarios
+from .errors import RunError, RunFolderError, ScenarioError
+from ._api import Result, Simulation, convert, load, run, scenarios
 from ._slung import Measurement, Message, Scenario, Setpoint, controller_types, data_dir
 from .sweep import merge, sweep
 
 __all__ = [
     "load",
     "run",
+    "convert",
     "Simulation",
     "Result",
     "Scenario",
@@ -31,6 +32,7 @@ __all__ = [
     "Message",
     "ScenarioError",
     "RunError",
+    "RunFolderError",
     "sweep",
     "merge",
     "scenarios",

@@ -108,17 +108,54 @@ class Result:
         return f"<slung.Result {self.summary.get('scenario')} {self.status}: {rows} rows>"
 
 
-def run(scenario_or_name, seed: int | None = None, out: str | os.PathLike | None = None) -> Result:
+def convert(
+    run_dir: str | os.PathLike,
+    to: str = "mcap",
+    out: str | os.PathLike | None = None,
+    compression: str = "zstd",
+) -> str:
+    """Write a run folder in another format, as ``slung convert DIR --to mcap`` does (the same
+    bytes): ``run_dir/run.mcap`` unless ``out`` names the file. Returns the path written.
+    ``compression`` is ``"zstd"``, ``"lz4"`` or ``"none"``. Raises :class:`RunFolderError` for a
+    folder that is not a complete run folder (docs/mcap.md has the channels)."""
+    if to != "mcap":
+        raise ValueError(f"to must be 'mcap', not {to!r}")
+    d = os.fspath(run_dir)
+    o = os.path.join(d, "run.mcap") if out is None else os.fspath(out)
+    _slung._convert_mcap(d, o, compression)
+    return o
+
+
+def _with_mcap(out: str, mcap: bool, compression: str) -> None:
+    if mcap:
+        convert(out, compression=compression)
+
+
+def _check_mcap(out, mcap: bool) -> None:
+    if mcap and out is None:
+        raise ValueError("mcap=True needs out=DIR (run.mcap is written into the run folder)")
+
+
+def run(
+    scenario_or_name,
+    seed: int | None = None,
+    out: str | os.PathLike | None = None,
+    mcap: bool = False,
+    mcap_compression: str = "zstd",
+) -> Result:
     """Run a scenario to its end, as ``slung run`` does (the same driver, without the GIL).
 
-    ``out=DIR`` also writes the run folder (log.csv, summary.json, scenario.yaml). A run that
-    fails (non-finite state, broken invariant) returns a Result with ``ok == False`` and
+    ``out=DIR`` also writes the run folder (log.csv, summary.json, scenario.yaml), and with
+    ``mcap=True`` ``DIR/run.mcap`` (as ``slung run --mcap``). A run that fails (non-finite
+    state, broken invariant) returns a Result with ``ok == False`` and
     ``summary["status"] == "failed"``, like the CLI's exit code 1.
     """
+    _check_mcap(out, mcap)
     sc = _scenario(scenario_or_name, seed)
     o = "" if out is None else os.fspath(out)
     s = _slung._Session(sc, {}, True)
     ok, error, summary, metrics = s.finish(o)
+    _with_mcap(o, mcap, mcap_compression)
     return Result(ok, error, summary, metrics, s.take_log(), out=o or None)
 
 
@@ -198,10 +235,15 @@ class Simulation:
         self._check()
         return taken
 
-    def finish(self, out: str | os.PathLike | None = None) -> Result:
-        """Run to the end and return the Result (``out=DIR`` writes the run folder)."""
+    def finish(
+        self, out: str | os.PathLike | None = None, mcap: bool = False, mcap_compression: str = "zstd"
+    ) -> Result:
+        """Run to the end and return the Result (``out=DIR`` writes the run folder; with
+        ``mcap=True`` also ``DIR/run.mcap``)."""
+        _check_mcap(out, mcap)
         o = "" if out is None else os.fspath(out)
         ok, error, summary, metrics = self._s.finish(o)
+        _with_mcap(o, mcap, mcap_compression)
         self._reported = True
         return Result(ok, error, summary, metrics, self._s.log(), out=o or None)
 

@@ -2,7 +2,7 @@
 
 import re
 
-__all__ = ["ScenarioError", "RunError"]
+__all__ = ["ScenarioError", "RunError", "RunFolderError"]
 
 # The CLI's one-line forms: "FILE:LINE: key 'a.b': message", "FILE: --set a.b: key 'a.b': ...",
 # "FILE: message".
@@ -34,3 +34,8 @@ class ScenarioError(ValueError):
 class RunError(RuntimeError):
     """A run that stopped before its end: non-finite state, a broken model invariant, or a
     Python controller that raised (the message holds its traceback)."""
+
+
+class RunFolderError(ValueError):
+    """A folder that is not a complete run folder (no log.csv or summary.json, a truncated
+    log.csv): ``slung.convert`` refuses it, as ``slung convert`` exits 2."""

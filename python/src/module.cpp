@@ -15,6 +15,7 @@
 #include "envs.hpp"
 #include "py_controller.hpp"
 #include "slung/io/data_dir.hpp"
+#include "slung/io/mcap_export.hpp"
 #include "slung/io/run.hpp"
 #include "slung/io/session.hpp"
 #include "slung/io/sweep.hpp"
@@ -158,8 +159,32 @@ PYBIND11_MODULE(_slung, m) {
       } catch (...) {
         PyErr_SetString(PyExc_ValueError, e.what());
       }
+    } catch (const io::RunFolderError& e) {
+      try {
+        pyb::object cls = pyb::module_::import("slung.errors").attr("RunFolderError");
+        PyErr_SetObject(cls.ptr(), cls(e.what()).ptr());
+      } catch (...) {
+        PyErr_SetString(PyExc_ValueError, e.what());
+      }
     }
   });
+
+  // A run folder -> an MCAP file (slung convert DIR --to mcap); the same bytes as the CLI's.
+  m.def(
+      "_convert_mcap",
+      [](const std::string& dir, const std::string& out, const std::string& compression) {
+        const auto c = io::mcap::parse_compression(compression);
+        if (!c)
+          throw pyb::value_error("compression must be 'zstd', 'lz4' or 'none', not '" +
+                                 compression + "'");
+        io::McapStats st;
+        {
+          pyb::gil_scoped_release nogil;
+          st = io::convert_run_to_mcap(dir, out, {*c});
+        }
+        return pyb::make_tuple(st.bytes, st.messages, st.channels, st.seconds);
+      },
+      "dir"_a, "out"_a, "compression"_a);
 
   m.def("_add_data_dir", &io::add_data_dir, "dir"_a);
   m.def("data_dir", &io::data_dir, "The data folder in use (share/slung), or '' when none");

@@ -43,6 +43,36 @@ def test_run_out_writes_the_cli_folder(cli, tmp_path):
     run_cli(cli, "validate", str(tmp_path / "py" / "scenario.yaml"))
 
 
+def test_mcap_from_python_is_the_clis_file(cli, tmp_path):
+    # The same folder converted by the CLI and by slung.convert: the same bytes; run(mcap=True)
+    # writes the file into the folder it writes.
+    r = slung.run("ch3_step", seed=1, out=tmp_path / "py", mcap=True)
+    mine = (tmp_path / "py" / "run.mcap").read_bytes()
+    assert mine[:8] == b"\x89MCAP0\r\n" and mine[-8:] == b"\x89MCAP0\r\n"
+    run_cli(cli, "convert", str(tmp_path / "py"), "--to", "mcap", "--out", str(tmp_path / "cli.mcap"))
+    assert (tmp_path / "cli.mcap").read_bytes() == mine
+    assert r.ok
+    p = slung.convert(tmp_path / "py", out=tmp_path / "lz4.mcap", compression="lz4")
+    assert p == str(tmp_path / "lz4.mcap") and os.path.getsize(p) > 0
+    sim = slung.Simulation("ch3_step", seed=1)
+    sim.finish(out=tmp_path / "sim", mcap=True)
+    assert (tmp_path / "sim" / "run.mcap").read_bytes()[:8] == mine[:8]
+
+
+def test_mcap_bad_input(tmp_path):
+    with pytest.raises(slung.RunFolderError, match="no log.csv"):
+        slung.convert(tmp_path)
+    assert not (tmp_path / "run.mcap").exists()
+    with pytest.raises(ValueError, match="needs out"):
+        slung.run("ch3_step", mcap=True)
+    slung.run("ch3_step", out=tmp_path / "r")
+    with pytest.raises(ValueError, match="compression"):
+        slung.convert(tmp_path / "r", compression="gzip")
+    with pytest.raises(ValueError, match="to must be"):
+        slung.convert(tmp_path / "r", to="bag")
+    assert not (tmp_path / "r" / "run.mcap").exists()
+
+
 def test_to_pandas():
     pd = pytest.importorskip("pandas")
     r = slung.run("ch3_step", seed=1)
