@@ -19,6 +19,7 @@
 #include <thread>
 #include <tuple>
 
+#include "slung/io/atomic_file.hpp"
 #include "slung/io/run.hpp"
 #include "slung/scenario/scenario.hpp"
 
@@ -253,23 +254,7 @@ void write_sweep_json(const SweepResult& r, const std::string& dir) {
   std::error_code ec;
   fs::create_directories(d, ec);
   if (ec) throw std::runtime_error("cannot create " + d.string() + ": " + ec.message());
-  const fs::path p = d / "sweep.json";
-  const fs::path tmp = p.string() + ".tmp";
-  const std::string text = sweep_json(r);
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const int err = wrote ? 0 : errno;
-  if (std::fclose(f) != 0 || !wrote) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + tmp.string() + ": " +
-                             std::strerror(err != 0 ? err : errno));
-  }
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + p.string());
-  }
+  write_text_file(d / "sweep.json", sweep_json(r));
 }
 
 namespace {

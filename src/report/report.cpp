@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "slung/io/atomic_file.hpp"
 #include "slung/io/log_csv.hpp"
 
 namespace slung::report {
@@ -161,20 +162,10 @@ int write_report(const std::vector<std::string>& run_dirs, const std::string& ou
   }
 
   const fs::path out(out_file);
-  const fs::path tmp = out.string() + ".tmp";
   try {
     if (out.has_parent_path()) fs::create_directories(out.parent_path());
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-      f.write(html.data(), static_cast<std::streamsize>(html.size()));
-      f.close();
-      if (!f) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-    }
-    fs::rename(tmp, out);
+    io::write_text_file(out, html);
   } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
     error = e.what();
     return 1;
   }
