@@ -764,34 +764,18 @@ struct McapRunWriter::Impl {
     put(b, "]}");
     send_json(tf_ch, ns);
     // /scene: the cables, coloured by tension.
+    Shapes lines;
+    std::vector<std::pair<std::string, std::string>> tensions;
+    for (const Cable& c : cables) {
+      const double T = row[c.tension];
+      lines.lines.push_back(line_shape(0, {ros::ned_to_enu(v3(c.a)), ros::ned_to_enu(v3(c.b))},
+                                       0.03, tension_color(T, t_ref)));
+      tensions.emplace_back(c.name + ".tension", fmt::format(FMT_COMPILE("{}"), T));
+    }
     b.clear();
-    put(b, R"({"deletions":[],"entities":[{"timestamp":)");
-    put_time(b, ns);
-    put(b,
-        R"(,"frame_id":"map","id":"cables","lifetime":{"sec":0,"nsec":0},"frame_locked":false,"metadata":[)");
-    for (std::size_t i = 0; i < cables.size(); ++i) {
-      if (i) b.push_back(',');
-      put(b, R"({"key":")");
-      put(b, cables[i].name);
-      put(b, R"(.tension","value":")");
-      put_num(b, row[cables[i].tension]);
-      put(b, R"("})");
-    }
-    put(b, R"(],"arrows":[],"cubes":[],"spheres":[],"cylinders":[],"lines":[)");
-    for (std::size_t i = 0; i < cables.size(); ++i) {
-      const Cable& c = cables[i];
-      if (i) b.push_back(',');
-      put(b,
-          R"({"type":0,"pose":{"position":{"x":0,"y":0,"z":0},"orientation":{"x":0,"y":0,"z":0,"w":1}},"thickness":0.03,"scale_invariant":false,"points":[)");
-      put_vec(b, ros::ned_to_enu(v3(c.a)));
-      b.push_back(',');
-      put_vec(b, ros::ned_to_enu(v3(c.b)));
-      put(b, R"(],"color":)");
-      const auto col = tension_color(row[c.tension], t_ref);
-      put_color(b, col[0], col[1], col[2], col[3]);
-      put(b, R"(,"colors":[],"indices":[]})");
-    }
-    put(b, R"(],"triangles":[],"texts":[],"models":[]}]})");
+    put(b, R"({"deletions":[],"entities":[)");
+    put(b, entity(ns, "map", "cables", false, lines, tensions));
+    put(b, "]}");
     send_json(scene_ch, ns);
     // /log/ENTITY.
     for (const LogChannel& lc : logs) {

@@ -200,7 +200,6 @@ struct RunSession::Impl {
   std::string error;
   bool finished = false;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  nlohmann::json description;           // summary.json's bodies and cables at the start
   std::unique_ptr<McapRunWriter> mcap;  // streams run.mcap as the rows come (opt.mcap_file)
 
   // summary.json's bodies and cables now (a released net's cables end at their release length).
@@ -286,10 +285,12 @@ RunSession::RunSession(const scenario::Scenario& s, SessionOptions opt)
   m.row.assign(m.names.size(), 0.0);
   m.series.names = m.names;
   m.series.cols.assign(m.names.size(), {});
-  m.describe(m.description);
-  if (!m.opt.mcap_file.empty())
-    m.mcap = std::make_unique<McapRunWriter>(m.names, m.description, m.opt.mcap_file,
+  if (!m.opt.mcap_file.empty()) {
+    nlohmann::json bodies_and_cables;  // the MCAP's cable colour scale
+    m.describe(bodies_and_cables);
+    m.mcap = std::make_unique<McapRunWriter>(m.names, bodies_and_cables, m.opt.mcap_file,
                                              McapOptions{m.opt.mcap_compression}, true);
+  }
 }
 
 RunSession::~RunSession() = default;
@@ -470,14 +471,14 @@ RunResult RunSession::finish(const RunOptions& opt) {
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
   res.summary = j.dump(2) + "\n";
+  const std::string yaml = opt.write_files ? scenario::resolved_yaml(s) : std::string();
   if (opt.write_files) {
-    const std::string yaml = scenario::resolved_yaml(s);
     write_text_file(out / "summary.json", res.summary);
     write_text_file(out / "scenario.yaml", yaml);
   }
   // run.mcap: the same file `slung convert OUT --to mcap` makes from the folder.
   if (m.mcap) {
-    m.mcap->finish(j, res.summary, opt.write_files ? scenario::resolved_yaml(s) : std::string());
+    m.mcap->finish(j, res.summary, yaml);
     m.mcap.reset();
   }
   return res;
