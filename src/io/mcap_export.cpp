@@ -15,7 +15,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <regex>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -608,14 +608,19 @@ struct McapRunWriter::Impl {
       const std::string e = dot == std::string::npos ? "run" : n.substr(0, dot);
       if (std::find(entities.begin(), entities.end(), e) == entities.end()) entities.push_back(e);
     }
-    static const std::regex uav_re("uav[0-9]+"), cable_re("cable[0-9]+");
+    // "uav" or "cable" followed by one or more digits.
+    const auto numbered = [](const std::string& e, std::string_view prefix) {
+      return e.size() > prefix.size() && e.compare(0, prefix.size(), prefix) == 0 &&
+             std::all_of(e.begin() + static_cast<std::ptrdiff_t>(prefix.size()), e.end(),
+                         [](char c) { return c >= '0' && c <= '9'; });
+    };
     for (const std::string& e : entities) {
-      if (std::regex_match(e, cable_re)) {
+      if (numbered(e, "cable")) {
         Cable c{e, find(e + ".tension"), vec(e + ".a"), vec(e + ".b")};
         if (c.tension >= 0 && c.a >= 0 && c.b >= 0) cables.push_back(c);
         continue;
       }
-      const bool uav = std::regex_match(e, uav_re);
+      const bool uav = numbered(e, "uav");
       if (!uav && e != "load" && e != "fw" && e != "net") continue;
       Body bd;
       bd.name = e;
