@@ -7,13 +7,19 @@ SLUNG=$1 SCEN=$2 CHECK=$3 TMP=$4
 fail=0
 bad() { echo "FAIL: $*"; fail=1; }
 rm -rf "$TMP" && mkdir -p "$TMP"
-if [ ! -f "$CHECK" ]; then echo "check-run not found at $CHECK: skipping"; exit 77; fi
+# check-run is the contract's own checker: in CI (CI set, as .ci/run does) its absence is a
+# failure; elsewhere the test is skipped with a message.
+if [ ! -f "$CHECK" ]; then
+  if [ -n "${CI:-}" ]; then echo "FAIL: check-run not found at $CHECK (CI=$CI)"; exit 1; fi
+  echo "check-run not found at $CHECK: skipping"; exit 77
+fi
 
 n=0
 for f in "$SCEN"/*.yaml; do
   name=$(basename "$f" .yaml)
-  if ! "$SLUNG" run "$f" --out "$TMP/$name" > "$TMP/$name.stdout" 2> "$TMP/$name.stderr"; then
-    bad "$name: slung run exited $?"; cat "$TMP/$name.stderr"; continue
+  "$SLUNG" run "$f" --out "$TMP/$name" > "$TMP/$name.stdout" 2> "$TMP/$name.stderr"; code=$?
+  if [ $code -ne 0 ]; then
+    bad "$name: slung run exited $code"; cat "$TMP/$name.stderr"; continue
   fi
   out=$(python3 "$CHECK" "$TMP/$name" --newton) || bad "$name: $out"
   grep -q '"status": "ok"' "$TMP/$name/summary.json" || bad "$name: status not ok"

@@ -126,6 +126,8 @@ if [ -x ex_build/custom_controller ]; then
   grep -q 'type: example_pd' pd/scenario.yaml || bad "example run: not example_pd"
   if [ -n "$CHECK_RUN" ] && [ -f "$CHECK_RUN" ]; then
     out=$(python3 "$CHECK_RUN" pd --newton) || bad "example run: check-run: $out"
+  elif [ -n "${CI:-}" ]; then
+    bad "check-run not found at '$CHECK_RUN' (CI=$CI)"
   fi
   ex_build/custom_controller ch3_step --contract > ex_contract.log 2>&1 ||
     { cat ex_contract.log; bad "example_pd fails the controller contract"; }
