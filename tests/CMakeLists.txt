@@ -10,12 +10,13 @@ list(REMOVE_ITEM SLUNG_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_alloc.cpp
 add_executable(slung_tests ${SLUNG_TEST_SOURCES})
 target_link_libraries(slung_tests PRIVATE slung::io slung::report GTest::gtest_main slung_warnings
                       PkgConfig::SLUNG_ZSTD ZLIB::ZLIB)
-# The tests may read the source tree (test_scenario.cpp reads scenarios/ there, GoldenLogs the
-# recorded columns); the bundled scenarios through io::bundled_scenario_dir() are the build
-# tree's copies (build/share/slung).
+# The tests may read the source tree (test_scenario.cpp reads scenarios/ there, GoldenRuns the
+# recorded log columns and metrics, tests/golden); the bundled scenarios through
+# io::bundled_scenario_dir() are the build tree's copies (build/share/slung).
 target_compile_definitions(slung_tests PRIVATE SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp"
                            SLUNG_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
-                           SLUNG_GOLDEN_LOGS="${CMAKE_CURRENT_SOURCE_DIR}/golden/log_columns.tsv")
+                           SLUNG_GOLDEN_LOGS="${CMAKE_CURRENT_SOURCE_DIR}/golden/log_columns.tsv"
+                           SLUNG_GOLDEN_METRICS="${CMAKE_CURRENT_SOURCE_DIR}/golden/metrics.json")
 gtest_discover_tests(slung_tests DISCOVERY_TIMEOUT 60)
 
 # Its own executable: it replaces the global operator new to count allocations.
