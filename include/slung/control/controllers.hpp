@@ -108,6 +108,10 @@ class PassivityController final : public Controller {
   const MissionState& mission() const { return mission_; }
   // What it last heard of vehicle j (position, velocity; {n}).
   const Vec3& heard_p(int j) const { return heard_p_[static_cast<std::size_t>(j)]; }
+  const Vec3& heard_v(int j) const { return heard_v_[static_cast<std::size_t>(j)]; }
+  // Its view of edge e (z_e and z_e', {n}) at its last update: what (7.50) acted on.
+  const Vec3& edge(std::size_t e) const { return z_[e]; }
+  const Vec3& edge_rate(std::size_t e) const { return z_dot_[e]; }
 
  private:
   PassivityParams p_;
@@ -133,6 +137,10 @@ class PathFollowingController final : public Controller {
   void signal_names(std::vector<std::string>& names) const override;
   void signals(const VehicleMeasurement& now, double t, double* out) const override;
   const PathFollowingState& state() const { return s_; }
+  // Its neighbours and their (gamma, gamma') as (6.50) used them at its last update.
+  const std::vector<int>& neighbour_nodes() const { return nb_; }
+  const std::vector<double>& neighbour_gamma() const { return nb_gamma_; }
+  const std::vector<double>& neighbour_gamma_dot() const { return nb_gamma_dot_; }
 
  private:
   PathFollowingParams p_;
