@@ -125,36 +125,50 @@ TEST(Ch8Runs, GustMissThenCatchOnTheNextPass) {
       t_miss, st.out.last_miss_centre, t_catch, st.out.catch_hit.edge_distance);
 }
 
+// Section 8.4.6's failsafes, each fault scenario aborting for its own reason. The thesis'
+// thresholds are written here as numbers (not read from the configuration, so a changed default
+// fails): the pilot's switch and the battery bound act at once, the weight check after 1.5 kg
+// held for 0.5 s, the link after 0.5 s of silence, RTK after 1 s without a fix. The latency from
+// the fault to the abort is at least the threshold and at most the threshold plus the sensing
+// delay of the condition and one control period.
 TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
+  constexpr double kWeightLimitKg = 1.5, kWeightTime = 0.5, kLinkTimeout = 0.5, kRtkTimeout = 1.0;
   struct Case {
     const char* name;
     AbortReason reason;
+    double threshold;  // s
   };
-  for (const Case c :
-       {Case{"ch8_fault_pilot", AbortReason::kPilot},
-        Case{"ch8_fault_battery", AbortReason::kBattery},
-        Case{"ch8_fault_overweight", AbortReason::kOverweight},
-        Case{"ch8_fault_link", AbortReason::kLink}, Case{"ch8_fault_rtk", AbortReason::kRtk}}) {
+  for (const Case c : {Case{"ch8_fault_pilot", AbortReason::kPilot, 0.0},
+                       Case{"ch8_fault_battery", AbortReason::kBattery, 0.0},
+                       Case{"ch8_fault_overweight", AbortReason::kOverweight, kWeightTime},
+                       Case{"ch8_fault_link", AbortReason::kLink, kLinkTimeout},
+                       Case{"ch8_fault_rtk", AbortReason::kRtk, kRtkTimeout}}) {
     const Ran r = run(c.name);
     const RecoverySimModel& m = r.sc.recovery;
     const FailsafeParams& fsp = dynamic_cast<const NetRecoverySpec&>(*m.controller).params.failsafe;
+    // The scenarios fly the thesis' thresholds.
+    EXPECT_EQ(fsp.weight_limit, kWeightLimitKg) << c.name;
+    EXPECT_EQ(fsp.weight_time, kWeightTime) << c.name;
+    EXPECT_EQ(fsp.link_timeout, kLinkTimeout) << c.name;
+    EXPECT_EQ(fsp.rtk_timeout, kRtkTimeout) << c.name;
     EXPECT_EQ(r.res.abort_reason, abort_reason_name(c.reason)) << c.name;
-    // Threshold + the sensing delay of the condition + one control period.
+    // Sensing delay of the condition + one control period.
     const double dtc = m.rates.control_period;
-    double bound = dtc;
-    if (c.reason == AbortReason::kOverweight) bound += fsp.weight_time + m.rates.sensor_period;
-    if (c.reason == AbortReason::kLink) bound += fsp.link_timeout + m.network.links[0].latency;
-    if (c.reason == AbortReason::kRtk)
-      bound += fsp.rtk_timeout + m.uav_gnss[0].latency + m.uav_gnss[0].period;
+    double delay = dtc;
+    if (c.reason == AbortReason::kOverweight) delay += m.rates.sensor_period;
+    if (c.reason == AbortReason::kLink) delay += m.network.links[0].latency;
+    if (c.reason == AbortReason::kRtk) delay += m.uav_gnss[0].latency + m.uav_gnss[0].period;
     const double lat = r.metric("abort_latency_s");
-    EXPECT_GE(lat, 0.0) << c.name;
-    EXPECT_LE(lat, bound + 1e-9) << c.name;
+    EXPECT_GE(lat, c.threshold - 1e-9) << c.name;
+    EXPECT_LE(lat, c.threshold + delay + 1e-9) << c.name;
     EXPECT_EQ(r.metric("caught_count"), 0) << c.name;
     EXPECT_EQ(r.metric("catch_after_abort_count"), 0) << c.name;
     EXPECT_GE(r.metric("abort_separation_gain_m"), 3.0) << c.name;
-    std::printf("[measured] %s: abort %s, latency %.3f s (bound %.3f), separation +%.2f m\n",
-                c.name, r.res.abort_reason.c_str(), lat, bound,
-                r.metric("abort_separation_gain_m"));
+    std::printf(
+        "[measured] %s: abort %s, latency %.3f s (thesis threshold %.1f s, bound %.3f s), "
+        "separation +%.2f m\n",
+        c.name, r.res.abort_reason.c_str(), lat, c.threshold, c.threshold + delay,
+        r.metric("abort_separation_gain_m"));
   }
 }
 

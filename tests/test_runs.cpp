@@ -49,6 +49,9 @@ TEST(Ch3Runs, StepTracksAndEstimatesWind) {
   print("ch3_step hover_error_rms_last10s_m", m.at("hover_error_rms_last10s_m"));
   EXPECT_LT(m.at("disturbance_estimate_error_pct"), 2.0);
   EXPECT_LT(m.at("hover_error_rms_last10s_m"), 0.02);
+  // Near what it does (0.75 %, 1.31 cm): half the adaptation gain or a wrong term moves these.
+  EXPECT_LT(m.at("disturbance_estimate_error_pct"), 1.0);
+  EXPECT_LT(m.at("hover_error_rms_last10s_m"), 0.016);
   EXPECT_LE(m.at("ref_speed_limit_ratio"), 1.0);
   EXPECT_LE(m.at("ref_accel_limit_ratio"), 1.0);
   EXPECT_LE(m.at("ref_jerk_limit_ratio"), 1.0);
@@ -63,12 +66,18 @@ TEST(Ch3Runs, SwingDampingReducesSwing) {
       1 - b.at("residual_swing_amplitude_rad") / a.at("residual_swing_amplitude_rad");
   print("step residual swing reduction", step_red);
   EXPECT_GE(step_red, 0.80);
+  // Near what it does (0.0073 rad left of 0.360 rad: 98 %); the delayed feedback with half its
+  // delay leaves about 4x as much.
+  EXPECT_GE(step_red, 0.97);
+  EXPECT_LT(b.at("residual_swing_amplitude_rad"), 0.0095);
+  EXPECT_GT(a.at("residual_swing_amplitude_rad"), 0.30);
   EXPECT_GE(a.at("residual_swing_window_s"), 10.0);
   EXPECT_GE(b.at("residual_swing_window_s"), 10.0);
   const auto c = run("ch3_figure8").metrics, d = run("ch3_figure8_damped").metrics;
   const double f8_red = 1 - d.at("swing_rms_rad") / c.at("swing_rms_rad");
   print("figure-8 swing RMS reduction", f8_red);
   EXPECT_GE(f8_red, 0.50);
+  EXPECT_GE(f8_red, 0.85);  // measured 87.6 %
   // The price: the shaper's lag (about t2 / 2 = pi / (2 w_d)), not a loss of tracking.
   EXPECT_GT(b.at("lag_s") - a.at("lag_s"), 0.8);
   EXPECT_LT(b.at("lag_s") - a.at("lag_s"), 1.3);
@@ -134,6 +143,9 @@ TEST(Ch7Runs, Design2ConvergesInTransit) {
   print("ch7_design2 estimate_error_max_pct", m.at("estimate_error_max_pct"));
   EXPECT_LT(m.at("link_error_max_last10s_m"), 0.01);
   EXPECT_LT(m.at("estimate_error_max_pct"), 5.0);
+  // Near what it does (0.14 mm, 0.016 %): half the adaptation gain Lambda gives about 0.6 %.
+  EXPECT_LT(m.at("link_error_max_last10s_m"), 0.0005);
+  EXPECT_LT(m.at("estimate_error_max_pct"), 0.05);
   const auto tv = run("ch7_design2",
                       {"controller.mission.segments=[{t: 0, v: [1, 0, 0]}, {t: 30, v: [2, 1, 0]},"
                        " {t: 45, v: [0, -1, 0]}, {t: 55, v: [1, 0, 0]}]"},
@@ -243,6 +255,14 @@ TEST(PlatformRuns, FusedNavigationBeatsRawDelayedRtk) {
   EXPECT_LT(f7.at("link_error_rms_after5s_m"), 0.7 * r7.at("link_error_rms_after5s_m"));
   // The delay is what hurts: the raw estimate lags by about v x (latency + period / 2).
   EXPECT_GT(r7.at("uav1_nav_error_rms_m"), 5.0 * f7.at("uav1_nav_error_rms_m"));
+  // Each figure near what it is (tracking RMS 0.792 / 0.074 m, peak tension 17.7 N, link RMS
+  // 1.19 / 0.094 m): a controller that reads the truth instead of its estimate flies the raw
+  // case at 0.17 m and 2.8 N.
+  EXPECT_NEAR(r3.at("tracking_error_rms_m"), 0.79, 0.12);
+  EXPECT_NEAR(r3.at("tension_max_n"), 17.7, 2.5);
+  EXPECT_LT(f3.at("tracking_error_rms_m"), 0.09);
+  EXPECT_NEAR(r7.at("link_error_rms_after5s_m"), 1.19, 0.2);
+  EXPECT_LT(f7.at("link_error_rms_after5s_m"), 0.115);
 }
 
 // A 0.3 s outage of every link mid-transit: the formation stays stable, the radio statistics in
@@ -255,6 +275,9 @@ TEST(PlatformRuns, OutageStaysStable) {
         m.at("link_error_max_before_outage_m"));
   EXPECT_LT(m.at("link_error_max_outage_m"), 0.5);
   EXPECT_LT(m.at("link_error_max_last10s_m"), 0.5);
+  // Near what it does (0.076 m in the outage, 0.086 m over the last 10 s).
+  EXPECT_LT(m.at("link_error_max_outage_m"), 0.1);
+  EXPECT_LT(m.at("link_error_max_last10s_m"), 0.11);
   const fs::path dir = fs::path(SLUNG_TEST_TMP) / "runs_OutageStaysStable/ch7_design2_outage";
   const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
   long lost = 0, sent = 0;
