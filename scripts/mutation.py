@@ -109,10 +109,8 @@ def copy_tree(dst):
         with open(d, "wb") as b:
             b.write(data)
         shutil.copymode(src, d)
-    # The npm packages of the viewer and the MCAP reader test (scripts/web.sh).
-    nm = os.path.join(dst, "web", "node_modules")
-    if os.path.isdir(os.path.join(ROOT, "web", "node_modules")) and not os.path.exists(nm):
-        os.symlink(os.path.join(ROOT, "web", "node_modules"), nm)
+    # web/node_modules is not shared: the scratch build runs `npm ci` in its own copy (a link to
+    # the working tree's would let that npm ci empty the working tree's packages).
 
 
 def first_failure(log):
