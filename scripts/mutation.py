@@ -2,8 +2,8 @@
 """Mutation check: plants each bug of scripts/mutants.txt in a scratch copy, rebuilds, runs the
 suite and records whether a test caught it (killed) or not (survived).
 
-  scripts/mutation.sh [--quick] [--only ID[,ID...]] [--without-golden] [--scratch DIR]
-                      [--jobs N] [--timeout S]
+  scripts/mutation.sh [--quick] [--only ID[,ID...]] [--without-golden] [--tests REGEX]
+                      [--scratch DIR] [--jobs N] [--timeout S]
 
 - The scratch copy is DIR/src (default DIR: build-mutation/ beside the sources), made from the
   working tree (tracked and untracked files that git does not ignore), built once in DIR/build
@@ -16,6 +16,7 @@ suite and records whether a test caught it (killed) or not (survived).
 - --without-golden leaves out the golden tests (GoldenRuns, GoldenFiles): the score then says
   which planted bugs the behaviour tests catch by what they assert, not by a recorded number
   moving.
+- --tests REGEX runs only the matching tests (not golden ones): which tests catch a mutant.
 - --quick runs the mutants marked `quick: yes` (a fixed subset, well under 10 minutes).
 - Mutants marked `equivalent:` are run and reported but not counted in the score.
 The last line is `mutation score: K/N killed`, followed by the survivors. Exit 0 when the
@@ -128,6 +129,8 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", default="")
     ap.add_argument("--without-golden", action="store_true")
+    ap.add_argument("--tests", default="", help="only the tests matching this ctest regex "
+                    "(to see which tests kill a mutant); the score is then not the suite's")
     ap.add_argument("--scratch", default=os.path.join(ROOT, "build-mutation"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--timeout", type=float, default=1800, help="per suite run (s)")
@@ -162,9 +165,9 @@ def main():
     # The golden tests (seconds) first, then the rest of the suite (minutes).
     ctest = ["ctest", "--test-dir", build, "--stop-on-failure", "-j", str(a.jobs),
              "--output-on-failure"]
-    stages = [] if a.without_golden else [ctest + ["-R", "Golden"]]
-    stages.append(ctest + ["-E", "report_browser|Golden"])
-    exclude = "report_browser" + ("|Golden" if a.without_golden else "")
+    stages = [] if a.without_golden or a.tests else [ctest + ["-R", "Golden"]]
+    stages.append(ctest + ["-E", "report_browser|Golden"] + (["-R", a.tests] if a.tests else []))
+    described = "; ".join(" ".join(c[len(ctest):]) for c in stages)
 
     def suite(log):
         for i, cmd in enumerate(stages):
@@ -174,7 +177,7 @@ def main():
         return 0, log
     make = ["cmake", "--build", build, "-j", str(a.jobs)]
     t0 = time.time()
-    print(f"mutation: {len(mutants)} mutants; scratch copy {src}; suite: ctest -E '{exclude}'",
+    print(f"mutation: {len(mutants)} mutants; scratch copy {src}; suite: ctest {described}",
           flush=True)
     if sh(cfg, src, os.path.join(logs, "configure.log")) != 0 or \
        sh(make, src, os.path.join(logs, "build.log")) != 0:

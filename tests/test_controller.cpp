@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "slung/control/backstepping.hpp"
+#include "slung/control/single_lift_controller.hpp"
 #include "slung/sim/integrators.hpp"
 
 using namespace slung;
@@ -111,4 +112,21 @@ TEST(Backstepping, UnactuatedRowsOfControlLawVanish) {
       t.C * alpha + t.G + D * alpha - Hz1 + t.M * alpha_dot - p.K2.asDiagonal() * z2 - Hw;
   EXPECT_LT(tau.tail<2>().norm(), 1e-12);
   EXPECT_LT((tau.head<3>() - F).norm(), 1e-12);
+}
+
+// (3.82) tau_d = delay_factor 2 pi / omega_d, omega_d the damped pendulum frequency
+// w_n sqrt(1 - zeta^2), w_n = sqrt(g / L), for the damping ratio the shaper assumes. (The bundled
+// scenarios assume zeta = 0, where damped and undamped frequencies agree.)
+TEST(SwingDamping, DelayedFeedbackUsesTheDampedPendulumFrequency) {
+  for (double zeta : {0.0, 0.3, 0.6}) {
+    Ch3ControllerParams p;
+    p.backstepping.model.g = 9.81;
+    p.backstepping.model.L = 4.2;
+    p.shaper_zeta = zeta;
+    p.feedback.delay_factor = 0.325;
+    Ch3ControllerState s;
+    ch3_init(p, s, Vector3d::Zero(), 0.01);
+    const double wd = std::sqrt(9.81 / 4.2) * std::sqrt(1.0 - zeta * zeta);
+    EXPECT_NEAR(s.feedback.delay(), 0.325 * 2.0 * 3.141592653589793 / wd, 1e-12) << zeta;
+  }
 }
