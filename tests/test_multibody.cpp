@@ -477,3 +477,19 @@ TEST(Multibody, RestingContactRetakesANearlyTautCable) {
     }
   }
 }
+
+// (7.19) sigma = k (|L| - d) + c |L|': a cable pulls, never pushes. Slack (|L| <= d): no force;
+// stretched and shortening fast enough that the damping term outweighs the spring: no force
+// either, not a push.
+TEST(Multibody, ElasticCableNeverPushes) {
+  CableSpec c;
+  c.length = 5.0;
+  c.stiffness = 2000.0;
+  c.damping = 40.0;
+  EXPECT_EQ(elastic_tension(c, 4.9, 0.0), 0.0);
+  EXPECT_EQ(elastic_tension(c, 4.9, 3.0), 0.0);
+  EXPECT_NEAR(elastic_tension(c, 5.01, 0.0), 20.0, 1e-9);
+  EXPECT_NEAR(elastic_tension(c, 5.01, 0.25), 30.0, 1e-9);
+  // 0.01 m stretched, shortening at 1 m/s: 20 N - 40 N would push.
+  EXPECT_EQ(elastic_tension(c, 5.01, -1.0), 0.0);
+}
