@@ -206,6 +206,10 @@ TEST(Ch5Runs, FormationAndTransport) {
         t.at("formation_error_max_transport_deg"));
   EXPECT_LT(t.at("load_final_error_m"), 0.1);
   EXPECT_LT(t.at("formation_error_max_transport_deg"), 2.0);
+  // Near what it does (load drift 0.187 m while the formation forms, 0.146 deg of formation
+  // error in transport): without the m v_d' feed-forward of (5.10) they are 0.215 m, 0.170 deg.
+  EXPECT_LT(f.at("load_drift_m"), 0.2);
+  EXPECT_LT(t.at("formation_error_max_transport_deg"), 0.16);
 }
 
 // Chapter 6 (Figures 6.5-6.8), complete graph and line graph 1-2-3: coordination error after
