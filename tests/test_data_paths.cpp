@@ -322,3 +322,33 @@ TEST(DataPaths, NetCarriersFormOnTheOthersExtrapolatedBroadcast) {
   EXPECT_LT(worst, 1e-12);
   EXPECT_GE(min_age, radio.latency - 1e-9);
 }
+
+// Ch. 8: ch8_recovery. At every coordinator tick with a fixed-wing fix, the coordinator acts on
+// the fixed-wing's RTK fix extrapolated from its measurement time to now: within 0.3 m of the
+// true position until the catch (2 cm RTK noise; the fix is 0.2-0.35 s old at about 9 m/s ground
+// speed into the headwind, so a fix used as it was measured is 2-3 m behind).
+TEST(DataPaths, CoordinatorPredictsTheFixedWingFromItsExtrapolatedFix) {
+  const auto sc = load("ch8_recovery", {"sim.duration=25"});
+  RecoverySim sim(sc.recovery, sc.seed);
+  long checked = 0;
+  double worst = 0.0, speed = 0.0, last = -1.0;
+  fly(
+      sim, [](double) {},
+      [&](double t) {
+        const auto& nc = dynamic_cast<const NetRecoveryController&>(sim.agent(0).controller());
+        const CoordinatorInput& ci = nc.coordinator_input();
+        // Until the catch (the fixed-wing in the net broadcasts no more).
+        if (!ci.fw_valid || ci.t != t || ci.t == last || sim.state().caught) return;
+        last = ci.t;
+        worst = std::max(worst, (ci.fw_p - sim.state().fw.p).norm());
+        speed = std::max(speed, ci.fw_v.norm());
+        ++checked;
+      });
+  std::printf(
+      "[measured] ch8_recovery: %ld coordinator ticks, fixed-wing predicted within %.3f m "
+      "of the truth (speed up to %.1f m/s)\n",
+      checked, worst, speed);
+  EXPECT_GT(checked, 200);
+  EXPECT_GT(speed, 5.0);
+  EXPECT_LT(worst, 0.3);
+}

@@ -149,6 +149,7 @@ void NetRecoveryController::update(const ControlInput& in, ControlOutput& out) {
       ci.abort = failsafe_.reason;
       ci.abort_vehicle = failsafe_.vehicle;
       coordinator_step(p_, c_, ci, p_.coordinator_dt, coord_tick, out);
+      last_input_ = ci;
     }
     ++ticks_;
   }

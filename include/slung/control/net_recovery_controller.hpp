@@ -43,6 +43,9 @@ class NetRecoveryController final : public Controller {
   const Vec3& edge() const { return z_[0]; }
   const Vec3& edge_rate() const { return z_dot_[0]; }
   const Vec3& own_position() const { return p_est_; }
+  // What the coordinator (vehicle 0) acted on at its last tick: the fixed-wing's RTK fix
+  // extrapolated to that tick, the multirotors' positions, the failsafe's verdict.
+  const CoordinatorInput& coordinator_input() const { return last_input_; }
 
  private:
   bool coordinating() const { return context().index == 0; }
@@ -62,6 +65,7 @@ class NetRecoveryController final : public Controller {
   Vec3 p_est_ = Vec3::Zero(), v_est_ = Vec3::Zero();
   // Coordinator (on 0) or its last command (on 1).
   CoordinatorState c_;
+  CoordinatorInput last_input_;
   FailsafeState failsafe_;
   long ticks_ = 0;
   int seen_catches_ = 0, seen_misses_ = 0;
