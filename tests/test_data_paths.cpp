@@ -287,7 +287,7 @@ TEST(DataPaths, PathFollowingCoordinatesOnTheGammasItHeard) {
 
 // Ch. 8: ch8_recovery. At every control update each multirotor's formation edge is its own
 // broadcast estimate against the other's newest delivered broadcast, extrapolated over its age
-// (p_j + (t - t_sent) v_j).
+// (p_j + (t - t_sent) v_j), and the edge rate its own velocity against the heard one.
 TEST(DataPaths, NetCarriersFormOnTheOthersExtrapolatedBroadcast) {
   const auto sc = load("ch8_recovery", {"sim.duration=25"});
   RecoverySim sim(sc.recovery, sc.seed);
@@ -305,9 +305,10 @@ TEST(DataPaths, NetCarriersFormOnTheOthersExtrapolatedBroadcast) {
       const Sent* want = latest(sent[static_cast<std::size_t>(j)], radio, node_j, t);
       ASSERT_NE(want, nullptr);
       const Vec3 p_j = want->p + (t - want->t) * want->v;
-      const Vec3& own = sent[static_cast<std::size_t>(u)].back().p;
-      const Vec3 z = u == 0 ? Vec3(own - p_j) : Vec3(p_j - own);
-      worst = std::max(worst, (nc.edge() - z).norm());
+      const Sent& own = sent[static_cast<std::size_t>(u)].back();
+      const Vec3 z = u == 0 ? Vec3(own.p - p_j) : Vec3(p_j - own.p);
+      const Vec3 zd = u == 0 ? Vec3(own.v - want->v) : Vec3(want->v - own.v);
+      worst = std::max({worst, (nc.edge() - z).norm(), (nc.edge_rate() - zd).norm()});
       min_age = std::min(min_age, t - want->t);
       ++checked;
     }

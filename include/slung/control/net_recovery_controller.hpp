@@ -38,11 +38,9 @@ class NetRecoveryController final : public Controller {
   void signals(const VehicleMeasurement& now, double t, double* out) const override;
   const CoordinatorState& coordinator() const { return c_; }
   const PassivityVehicleState& formation() const { return pv_; }
-  // Its view of the one edge z = x_1 - x_2 and z' at its last update ({n}), and its own
-  // navigation state as it broadcast it.
+  // Its view of the one edge z = x_1 - x_2 and z' at its last update ({n}).
   const Vec3& edge() const { return z_[0]; }
   const Vec3& edge_rate() const { return z_dot_[0]; }
-  const Vec3& own_position() const { return p_est_; }
   // What the coordinator (vehicle 0) acted on at its last tick: the fixed-wing's RTK fix
   // extrapolated to that tick, the multirotors' positions, the failsafe's verdict.
   const CoordinatorInput& coordinator_input() const { return last_input_; }
