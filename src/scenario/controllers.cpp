@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -113,9 +114,107 @@ std::shared_ptr<const ControllerSpec> read_backstepping(Section& c, const Contro
   p.sigmoid.p_c = sg.number("p_c", p.sigmoid.p_c, in_range(0.0, 1.0));
   p.sigmoid.a_threshold = sg.number("a_threshold", p.sigmoid.a_threshold, positive());
   p.sigmoid.window = sg.number("window", p.sigmoid.window, positive());
-  check_period(sg, "window", p.sigmoid.window, w.control_period);
+  check_period(sg, "window", p.sigmoid.window, w.control_period, "controller.period");
   sg.finish();
+  // The shaper, the delayed feedback and the sigmoid window buffer their delays, one sample a
+  // control period (all three, enabled or not): bounded. The delays scale with the swing period
+  // of the model's pendulum (its length defaults to load.length).
+  const double wd = std::sqrt(km.g / km.L) * std::sqrt(1.0 - p.shaper_zeta * p.shaper_zeta);
+  const double swing = 2.0 * std::numbers::pi / wd;
+  const auto samples = [&](double delay) { return delay / w.control_period; };
+  const std::string length_key = mod.has("length") ? "controller.model.length" : "load.length";
+  if (samples(0.5 * swing) > kMaxBufferSamples)
+    c.fail_path(length_key, fmt::format("a {} m pendulum swings with a period of {:.3g} s: the "
+                                        "shaper's delay is {:.3g} control periods (at most {:.0e})",
+                                        km.L, swing, samples(0.5 * swing), kMaxBufferSamples));
+  if (samples(p.feedback.delay_factor * swing) > kMaxBufferSamples)
+    fb.fail_either(
+        "delay_factor",
+        fmt::format("gives a delay of {:.3g} s, {:.3g} control periods (at most {:.0e})",
+                    p.feedback.delay_factor * swing, samples(p.feedback.delay_factor * swing),
+                    kMaxBufferSamples),
+        length_key,
+        fmt::format("a {} m pendulum swings with a period of {:.3g} s: the delayed "
+                    "feedback's delay is {:.3g} control periods (at most {:.0e})",
+                    km.L, swing, samples(p.feedback.delay_factor * swing), kMaxBufferSamples));
+  if (samples(p.sigmoid.window) > kMaxBufferSamples)
+    sg.fail("window", fmt::format("is {:.3g} control periods (at most {:.0e})",
+                                  samples(p.sigmoid.window), kMaxBufferSamples));
   return spec;
+}
+
+// A vector's item as messages name it: "controller.l_d_deg[2] = 120".
+std::string item(const Section& s, const std::string& key, std::size_t k, double deg) {
+  return fmt::format("{}[{}] = {}", s.key_path(key), k, deg);
+}
+
+// Ch. 5 / Ch. 6 formations of wires from the load (elevation mu, azimuth l, length L): two
+// vehicles on one point, or two wires along one line, are rejected naming both.
+void check_wire_formation(const Section& s, const std::string& mu_key, const std::string& l_key,
+                          const std::vector<double>& mu, const std::vector<double>& l,
+                          const std::vector<double>& length) {
+  const auto dir = [&](std::size_t k) {
+    return Eigen::Vector3d(std::cos(mu[k]) * std::cos(l[k]), std::cos(mu[k]) * std::sin(l[k]),
+                           -std::sin(mu[k]));
+  };
+  for (std::size_t j = 0; j < mu.size(); ++j)
+    for (std::size_t i = 0; i < j; ++i) {
+      const double gap = (length[i] * dir(i) - length[j] * dir(j)).norm();
+      const double angle = std::acos(std::clamp(dir(i).dot(dir(j)), -1.0, 1.0)) / kDeg;
+      if (gap >= kMinSeparation && angle >= kMinWireAngleDeg) continue;
+      // Blame the azimuths when the user wrote them, else the elevations.
+      const bool az = s.has(l_key) || !s.has(mu_key);
+      const std::string& key = az ? l_key : mu_key;
+      const std::vector<double>& v = az ? l : mu;
+      const std::string what =
+          gap < kMinSeparation
+              ? fmt::format("put vehicles {} and {} {:.3g} m apart (at least {} m)", i + 1, j + 1,
+                            gap, kMinSeparation)
+              : fmt::format(
+                    "put the wires of vehicles {} and {} along one line ({:.3g} deg "
+                    "apart, at least {} deg)",
+                    i + 1, j + 1, angle, kMinWireAngleDeg);
+      s.fail(key, fmt::format("{}{} and {} {}{}", s.has(key) ? "" : "the default ",
+                              item(s, key, i, v[i] / kDeg), item(s, key, j, v[j] / kDeg), what,
+                              s.has(key) ? "" : fmt::format("; set {}", s.key_path(key))));
+    }
+}
+
+// Ch. 7 desired positions x^d (or the initial positions they default to): no two within
+// kMinSeparation, and two vehicles on cables to the load no farther apart than the cables reach.
+void check_desired(const Section& ctl, const MultibodySimModel& w,
+                   const std::vector<Eigen::Vector3d>& x_d, bool given) {
+  const auto where = [&](std::size_t k) {
+    return given ? fmt::format("controller.desired[{}].p", k)
+                 : fmt::format("uavs[{}].initial.p", k);
+  };
+  const auto vec = [](const Eigen::Vector3d& v) {
+    return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
+  };
+  // The cable from vehicle k to the load (its length), if any.
+  const auto reach = [&](std::size_t k) {
+    for (const CableSpec& c : w.mb.cables)
+      if ((c.body_a == static_cast<int>(k) && c.body_b == w.load) ||
+          (c.body_b == static_cast<int>(k) && c.body_a == w.load))
+        return c.length;
+    return -1.0;
+  };
+  const std::string note = given ? "" : " (the default controller.desired: the initial positions)";
+  for (std::size_t j = 0; j < x_d.size(); ++j)
+    for (std::size_t i = 0; i < j; ++i) {
+      const double gap = (x_d[i] - x_d[j]).norm();
+      if (gap < kMinSeparation)
+        ctl.fail_path(where(j),
+                      fmt::format("{} is {:.3g} m from {} = {}{}: two vehicles cannot hold one "
+                                  "point (at least {} m apart)",
+                                  vec(x_d[j]), gap, where(i), vec(x_d[i]), note, kMinSeparation));
+      const double ri = reach(i), rj = reach(j);
+      if (ri > 0 && rj > 0 && gap >= ri + rj)
+        ctl.fail_path(where(j),
+                      fmt::format("{} is {:.3g} m from {} = {}{}, but their cables to the load "
+                                  "({} m + {} m) reach at most {} m apart",
+                                  vec(x_d[j]), gap, where(i), vec(x_d[i]), note, ri, rj, ri + rj));
+    }
 }
 
 // Chapter 7 formation controller of a multibody scenario.
@@ -157,6 +256,7 @@ std::shared_ptr<const ControllerSpec> read_passivity(Section& ctl, const Control
       xd[static_cast<std::size_t>(i)].finish();
     }
   }
+  check_desired(ctl, w, p.x_d, !xd.empty());
   Section g = ctl.child("gains");
   p.spring = g.choice("spring", "linear", {"linear", "cubic"}) == "cubic" ? SpringKind::kCubic
                                                                           : SpringKind::kLinear;
@@ -179,7 +279,11 @@ std::shared_ptr<const ControllerSpec> read_passivity(Section& ctl, const Control
     MissionSegment ms;
     ms.t = seg.number("t", 0.0, non_negative());
     if (ms.t < last_t)
-      seg.fail("t", fmt::format("segments must be in time order (got {} after {})", ms.t, last_t));
+      seg.fail("t", seg.has("t") ? fmt::format("segments must be in time order (got {} after {})",
+                                               ms.t, last_t)
+                                 : fmt::format("is required after a segment at t = {} (the "
+                                               "default 0 would go back in time)",
+                                               last_t));
     last_t = ms.t;
     ms.v = seg.vec3("v", Eigen::Vector3d::Zero());
     seg.finish();
@@ -207,18 +311,19 @@ std::shared_ptr<const ControllerSpec> read_kinematic(Section& ctl, const Control
   const MultibodySimModel& w = *cw.multibody;
   auto spec = std::make_shared<KinematicSpec>();
   KinematicParams& p = spec->params;
+  require_own_cables(ctl, w, "kinematic", "wire");  // (before cable k is read)
   for (std::size_t k = 0; k < w.uavs.size(); ++k)
     spec->wire_length.push_back(w.mb.cables[k].length);
   const std::size_t n = w.uavs.size();
-  require_own_cables(ctl, w, "kinematic", "wire");
   p.k1 = ctl.number("k1", p.k1, positive());
   p.k2 = ctl.number("k2", p.k2, positive());
   p.Kp = ctl.vec3("Kp", p.Kp, positive());
   p.Kd = ctl.vec3("Kd", p.Kd, non_negative());
   p.v_max = ctl.number("v_max", p.v_max, positive());
+  // mu = 90 deg (straight above the load) leaves the azimuth l undefined (as in Ch. 6).
   const Eigen::VectorXd mu =
       ctl.vector("mu_d_deg", Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), 45.0),
-                 static_cast<Eigen::Index>(n), in_range(-89.0, 90.0));
+                 static_cast<Eigen::Index>(n), in_range(-89.0, 89.0));
   Eigen::VectorXd ld0(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k)
     ld0(static_cast<Eigen::Index>(k)) =
@@ -229,6 +334,10 @@ std::shared_ptr<const ControllerSpec> read_kinematic(Section& ctl, const Control
     p.mu_d.push_back(mu(static_cast<Eigen::Index>(k)) * kDeg);
     p.l_d.push_back(ld(static_cast<Eigen::Index>(k)) * kDeg);
   }
+  check_wire_formation(ctl, "mu_d_deg", "l_d_deg", p.mu_d, p.l_d, spec->wire_length);
+  if (std::none_of(p.mu_d.begin(), p.mu_d.end(), [](double m) { return m > 0; }))
+    ctl.fail("mu_d_deg",
+             "no wire points up from the load (every mu_d_deg <= 0): the wires cannot hold it");
   Section t = ctl.child("transport");
   p.transport = t.boolean("enabled", false);
   p.load_target = t.vec3("target", Eigen::Vector3d::Zero());
@@ -269,11 +378,20 @@ std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl, const Co
   s.accel_end = sp.number("accel_end", s.accel_end, positive());
   s.decel_start = sp.number("decel_start", s.decel_start, positive());
   s.stop = sp.number("stop", s.stop, positive());
+  // Each against the one before it; a default is not blamed for the user's value.
   if (s.decel_start < s.accel_end)
-    sp.fail("decel_start",
-            fmt::format("must be >= accel_end = {} (got {})", s.accel_end, s.decel_start));
+    sp.fail_either(
+        "decel_start",
+        fmt::format("must be >= accel_end = {} (got {})", s.accel_end, s.decel_start),
+        sp.key_path("accel_end"),
+        fmt::format("{} is after the default {} = {}; set {} too", s.accel_end,
+                    sp.key_path("decel_start"), s.decel_start, sp.key_path("decel_start")));
   if (s.stop <= s.decel_start)
-    sp.fail("stop", fmt::format("must be > decel_start = {} (got {})", s.decel_start, s.stop));
+    sp.fail_either("stop",
+                   fmt::format("must be > decel_start = {} (got {})", s.decel_start, s.stop),
+                   sp.key_path("decel_start"),
+                   fmt::format("{} is not before the default {} = {}; set {} too", s.decel_start,
+                               sp.key_path("stop"), s.stop, sp.key_path("stop")));
   sp.finish();
   Section f = ctl.child("formation");
   Eigen::VectorXd ld0(ni);
@@ -288,6 +406,7 @@ std::shared_ptr<const ControllerSpec> read_path_following(Section& ctl, const Co
     p.path.l.push_back(l(static_cast<Eigen::Index>(k)) * kDeg);
     p.path.length.push_back(w.mb.cables[k].length);
   }
+  check_wire_formation(f, "mu_deg", "l_deg", p.path.mu, p.path.l, p.path.length);
   p.path.tilt = ctl.boolean("tilt", true);
   p.coordinate = ctl.boolean("coordinate", true);
   const Eigen::VectorXd g0 = ctl.vector("gamma0", Eigen::VectorXd::Zero(ni), ni);
@@ -421,8 +540,8 @@ std::shared_ptr<const ControllerSpec> read_controller(Section& ctl, const Contro
   }
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  ctl.fail("type", fmt::format("unknown controller '{}' for a {} scenario (registered: {})", type,
-                               w.family, list));
+  ctl.fail("type", fmt::format("unknown controller {} for a {} scenario (registered: {})",
+                               echo(type), w.family, list));
 }
 
 }  // namespace slung::scenario

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "slung/scenario/common.hpp"
+#include "slung/sim/scheduler.hpp"
 
 namespace slung::scenario {
 
@@ -12,12 +16,24 @@ GnssFix fix_of(const std::string& s) {
   return s == "fix" ? GnssFix::kFix : s == "float" ? GnssFix::kFloat : GnssFix::kLost;
 }
 
-// A sensor's sample period and latency must be whole numbers of physics steps.
+// A sensor's sample period and latency must be whole numbers of physics steps: reported at the
+// key that is not (or at sim.dt, when that key is a default the user's dt does not divide).
 void timing(Section& s, double& period, double& latency, double dt) {
   period = s.number("period", period, non_negative());
   latency = s.number("latency", latency, non_negative());
   const std::string e = validate_timing(s.key_path("").c_str(), period, latency, dt);
-  if (!e.empty()) s.fail("period", e);
+  if (!e.empty()) {
+    const bool bad_period = period > 0 && !is_multiple(period, dt);
+    const std::string key = bad_period ? "period" : "latency";
+    s.fail_either(key, e, "sim.dt",
+                  default_period_conflict(s.key_path(key), bad_period ? period : latency, dt));
+  }
+  // The samples in flight are held in memory.
+  const double in_flight = latency / std::max(period, dt);
+  if (in_flight > kMaxBufferSamples)
+    s.fail("latency",
+           fmt::format("{} s is {:.3g} samples of period {} s in flight (at most {:.0e})", latency,
+                       in_flight, std::max(period, dt), kMaxBufferSamples));
 }
 
 }  // namespace
@@ -86,6 +102,24 @@ void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt, bool wi
   p.nav.accel_extra = nv.number("accel_extra", p.nav.accel_extra, non_negative());
   p.nav.history =
       nv.number("history", std::max(p.nav.history, p.gnss.latency + 3 * p.gnss.period), positive());
+  // The filter keeps its states over the history, one per IMU sample.
+  const double imu_dt = p.imu.period > 0 ? p.imu.period : dt;
+  if (p.nav.history / imu_dt > kMaxBufferSamples) {
+    const std::string e =
+        fmt::format("{} s is {:.3g} IMU samples of {} s to keep (at most {:.0e})", p.nav.history,
+                    p.nav.history / imu_dt, imu_dt, kMaxBufferSamples);
+    // The default history follows the GNSS latency and period: blame those.
+    if (!nv.has("history") && with_gnss)
+      s.fail_path(s.key_path("gnss.period"),
+                  fmt::format("makes the default {} (the GNSS latency + 3 periods) {} s, {:.3g} "
+                              "IMU samples of {} s to keep (at most {:.0e}); set {} too",
+                              nv.key_path("history"), p.nav.history, p.nav.history / imu_dt, imu_dt,
+                              kMaxBufferSamples, nv.key_path("history")));
+    nv.fail("history", e);
+  }
+  if (!p.perfect && with_gnss && p.nav.history <= p.gnss.latency + p.gnss.period)
+    nv.fail("history", fmt::format("must exceed the GNSS latency plus its period, {} s (got {})",
+                                   p.gnss.latency + p.gnss.period, p.nav.history));
   nv.finish();
   // The filter assumes the receiver's and the IMU's noise levels (measurement sigmas > 0).
   p.nav.accel_sigma = std::max(p.imu.accel_sigma, 1e-3);

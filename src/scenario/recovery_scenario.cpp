@@ -32,6 +32,16 @@ void read_gnss(Section s, GnssParams& g, double dt) {
   g.code_bias_tau = s.number("code_bias_tau", g.code_bias_tau, positive());
   g.sigma_v_rtk = s.number("sigma_v_rtk", g.sigma_v_rtk, non_negative());
   g.sigma_v_code = s.number("sigma_v_code", g.sigma_v_code, non_negative());
+  // Period and latency in whole physics steps (at sim.dt when the user's dt breaks a default).
+  if (!is_multiple(g.period, dt))
+    s.fail_either("period", validate_timing(s.key_path("").c_str(), g.period, g.latency, dt),
+                  "sim.dt", default_period_conflict(s.key_path("period"), g.period, dt));
+  if (g.latency > 0 && !is_multiple(g.latency, dt))
+    s.fail_either("latency", validate_timing(s.key_path("").c_str(), g.period, g.latency, dt),
+                  "sim.dt", default_period_conflict(s.key_path("latency"), g.latency, dt));
+  if (g.latency / g.period > kMaxBufferSamples)
+    s.fail("latency", fmt::format("{} s is {:.3g} fixes of period {} s in flight (at most {:.0e})",
+                                  g.latency, g.latency / g.period, g.period, kMaxBufferSamples));
   const std::string e = validate(g, dt);
   if (!e.empty()) s.fail("period", e);
   s.finish();
@@ -94,7 +104,11 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   const double frac = rws.number("recovery_fraction", 0.7, in_range(0.05, 0.95));
   const double r_c = rws.number("r_c", 40.0, positive());
   const double rlen = rws.number("length", 200.0, positive());
-  if (rlen <= r_c) rws.fail("length", fmt::format("must be > r_c = {} (got {})", r_c, rlen));
+  if (rlen <= r_c)
+    rws.fail_either("length", fmt::format("must be > r_c = {} (got {})", r_c, rlen), "runway.r_c",
+                    fmt::format("{} m is not shorter than the default runway.length = {} m; set "
+                                "runway.length too",
+                                r_c, rlen));
   rws.finish();
   const LegEnds leg = landing_leg(w.pattern);
   w.runway = runway_along_leg(leg.start, leg.end, frac, r_c, rlen, fence);
@@ -105,10 +119,19 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   const double dist = fi.number("distance", 200.0, positive());
   const double off = fi.number("offset", 0.0);
   fi.finish();
-  if (dist > frac * ps.length)
+  if (dist > frac * ps.length) {
+    // The default distance: blame the pattern length or the recovery fraction the user set.
+    if (!fi.has("distance"))
+      for (const char* k : {"fixed_wing.pattern.length", "runway.recovery_fraction"})
+        if (fi.written(k))
+          fi.fail_path(k, fmt::format("puts the recovery point {} m along the landing leg, "
+                                      "closer than the default fixed_wing.initial.distance = {} "
+                                      "m; set fixed_wing.initial.distance too",
+                                      frac * ps.length, dist));
     fi.fail("distance", fmt::format("must start on the landing leg: at most {} m before the "
                                     "recovery point (got {})",
                                     frac * ps.length, dist));
+  }
   w.fw_initial.p = runway_recovery_point(w.runway) - dist * ahead + off * right;
   w.fw_initial.chi = ps.landing_heading;
   w.fw_initial.airspeed = ps.landing_airspeed;
@@ -128,6 +151,16 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   const double cable_len = ns.number("cable_length", 3.0, positive());
   const double x0 = ns.number("initial_along", 0.0);
   ns.finish();
+  // Lift: each multirotor carries half the net and, after the catch, half the fixed-wing.
+  check_lift(root, "uav.thrust_max", u.params.thrust_max, g,
+             {{"uav.mass", "uav", u.params.mass, 0},
+              {"net.mass", "net", nm, 2},
+              {"fixed_wing.mass", "fixed-wing", w.fw_mass, 2}});
+  // The formation holds the two multirotors a net width apart.
+  if (w.net_width < kMinSeparation)
+    ns.fail("width", fmt::format("puts the two multirotors {} m apart (formation targets must be "
+                                 "at least {} m apart)",
+                                 w.net_width, kMinSeparation));
 
   w.uavs = {u, u};
   w.uavs[0].body = 0;
@@ -238,6 +271,14 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
     Section gs = root.child("gnss");
     read_gnss(gs, gp, dt);
     w.uav_gnss = {gp, gp};
+    // The navigation keeps its history over the GNSS latency + 3 periods, per IMU sample.
+    const double imu_dt = w.uav_sensors.imu.period > 0 ? w.uav_sensors.imu.period : dt;
+    const double history = std::max(w.uav_sensors.nav.history, gp.latency + 3 * gp.period);
+    if (history / imu_dt > kMaxBufferSamples)
+      gs.fail(gs.has("latency") && !gs.has("period") ? "latency" : "period",
+              fmt::format("makes the navigation keep {} s of history (the GNSS latency + 3 "
+                          "periods), {:.3g} IMU samples of {} s (at most {:.0e})",
+                          history, history / imu_dt, imu_dt, kMaxBufferSamples));
   }
 
   Section nw = root.child("network");
@@ -304,9 +345,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   Section ctl = root.child("controller");
   w.rates.control_period = ctl.number("period", 0.02, positive());
   check_period(ctl, "period", w.rates.control_period, dt);
-  if (!is_multiple(team.coordinator_period, w.rates.control_period))
-    co.fail("period", fmt::format("must be a whole multiple of controller.period = {} s (got {})",
-                                  w.rates.control_period, team.coordinator_period));
+  check_period(co, "period", team.coordinator_period, w.rates.control_period, "controller.period");
   // The team's controller: the coordinator's timing, the planned start of the net.
   net_recovery_plan(team, w.runway, w.gate, w.initial[0].p, w.initial[1].p, w.initial[2].p,
                     w.mb.bodies[static_cast<std::size_t>(w.net)].mass, dt, w.rates.control_period);

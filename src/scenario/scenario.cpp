@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -14,6 +15,24 @@ namespace slung::scenario {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMinDt = 1e-6;        // s: sim.dt below a microsecond is a typo
+constexpr double kMaxStepsCap = 1e12;  // sim.max_steps at most (about a year at 30 us a step)
+constexpr std::size_t kMaxName = 100;  // bytes of the scenario name (a folder name)
+
+// Empty when name is a plain file name (the run folder runs/NAME), else what is wrong.
+std::string bad_name(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (!valid_utf8(name)) return "must be UTF-8 text";
+  if (name.size() > kMaxName)
+    return fmt::format("must be at most {} bytes (got {} bytes)", kMaxName, name.size());
+  if (name == "." || name == "..") return "must not be '.' or '..'";
+  if (name.find_first_of("/\\") != std::string::npos)
+    return "must be a plain file name, without '/' or '\\'";
+  for (const char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+      return "must not contain control characters";
+  return {};
+}
 }  // namespace
 // Readers shared with the other families (scenario/common.hpp).
 
@@ -47,6 +66,7 @@ void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long see
   SimRates& r = m.rates;
   r.duration = sim.number("duration", 40.0, positive());
   r.dt = sim.number("dt", 0.001, positive());
+  if (r.dt < kMinDt) sim.fail("dt", fmt::format("must be at least {} s (got {})", kMinDt, r.dt));
   const std::string integ = sim.choice("integrator", "rk4", {"rk4", "rk45"});
   m.integrator = integ == "rk4" ? IntegratorKind::kRk4 : IntegratorKind::kRk45;
   m.rk45.rtol = sim.number("rtol", 1e-9, positive());
@@ -54,9 +74,30 @@ void read_rates(Section& root, SimSettings m, std::uint64_t& seed, long long see
   const long s = sim.integer("seed", 1, 0, 2147483647);
   seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override)
                             : static_cast<std::uint64_t>(s);
-  if (!is_multiple(r.duration, r.dt))
+  // duration and dt together: blame dt when it is what the user changed (--set sim.dt alone, or
+  // a dt with the default duration), else the duration.
+  const bool blame_dt = (sim.overridden("sim.dt") && !sim.overridden("sim.duration")) ||
+                        (sim.has("dt") && !sim.has("duration"));
+  // The step-count limit: sim.max_steps (1e8 by default, 1250 x the longest bundled run), which
+  // --set sim.max_steps raises.
+  const double max_steps = sim.number("max_steps", 1e8, in_range(1, kMaxStepsCap));
+  const double steps = r.duration / r.dt;
+  if (steps > max_steps) {
+    const std::string what = fmt::format(
+        "sim.duration = {} s at sim.dt = {} s is {:.3g} physics steps, over sim.max_steps = {:.3g} "
+        "(raise it with --set sim.max_steps=N to run it)",
+        r.duration, r.dt, steps, max_steps);
+    sim.fail(blame_dt ? "dt" : "duration", what);
+  }
+  if (!is_multiple(r.duration, r.dt)) {
+    if (blame_dt)
+      sim.fail("dt", fmt::format("{} s does not divide the {}sim.duration = {} s into whole "
+                                 "physics steps{}",
+                                 r.dt, sim.has("duration") ? "" : "default ", r.duration,
+                                 sim.has("duration") ? "" : "; set sim.duration too"));
     sim.fail("duration", fmt::format("must be a whole number of physics steps dt = {} s (got {})",
                                      r.dt, r.duration));
+  }
   sim.finish();
 }
 
@@ -66,8 +107,12 @@ void read_multirotor(Section& uav, MultirotorParams& mr, AutopilotParams& ap_out
   mr.thrust_min = uav.number("thrust_min", mr.thrust_min, non_negative());
   mr.thrust_max = uav.number("thrust_max", mr.thrust_max, positive());
   if (mr.thrust_max <= mr.thrust_min)
-    uav.fail("thrust_max",
-             fmt::format("must be > thrust_min = {} (got {})", mr.thrust_min, mr.thrust_max));
+    uav.fail_either(
+        "thrust_max",
+        fmt::format("must be > thrust_min = {} (got {})", mr.thrust_min, mr.thrust_max),
+        uav.key_path("thrust_min"),
+        fmt::format("{} N is not below the default {} = {} N; set {} too", mr.thrust_min,
+                    uav.key_path("thrust_max"), mr.thrust_max, uav.key_path("thrust_max")));
   read_drag(uav.child("drag"), mr.drag);
   Section ap = uav.child("autopilot");
   ap_out.mode = ap.choice("mode", "attitude", {"attitude", "ideal"}) == "ideal"
@@ -79,13 +124,50 @@ void read_multirotor(Section& uav, MultirotorParams& mr, AutopilotParams& ap_out
   ap.finish();
 }
 
-void check_period(Section& s, const std::string& key, double period, double dt) {
-  if (!is_multiple(period, dt))
-    s.fail(key, fmt::format("must be a whole multiple of the physics step sim.dt = {} s (got {})",
-                            dt, period));
+std::string default_period_conflict(const std::string& path, double period, double base) {
+  return fmt::format("{} s {} the default {} = {} s; set {} too", base,
+                     base > period ? "is longer than" : "does not divide", path, period, path);
 }
 
-namespace {}  // namespace
+void check_period(Section& s, const std::string& key, double period, double base,
+                  const std::string& base_path) {
+  if (is_multiple(period, base)) return;
+  const std::string of = base_path == "sim.dt" ? "the physics step sim.dt" : base_path;
+  s.fail_either(key,
+                fmt::format("must be a whole multiple of {} = {} s (got {})", of, base, period),
+                base_path, default_period_conflict(s.key_path(key), period, base));
+}
+
+void check_lift(const Section& s, const std::string& thrust_path, double thrust_max, double g,
+                const std::vector<LiftMass>& masses) {
+  double kg = 0;
+  std::string terms;
+  for (const LiftMass& m : masses) {
+    kg += m.shared_by > 0 ? m.kg / m.shared_by : m.kg;
+    terms += fmt::format("{}{} {} kg{}", terms.empty() ? "" : " + ", m.what, m.kg,
+                         m.shared_by > 0 ? fmt::format(" / {}", m.shared_by) : "");
+  }
+  const double need = kLiftMargin * kg * g;
+  if (thrust_max >= need) return;
+  const std::string detail = fmt::format("{}, g = {}", terms, g);
+  const double pct = std::round((kLiftMargin - 1) * 100);
+  if (s.written(thrust_path))
+    s.fail_path(thrust_path, fmt::format("{} N cannot lift the vehicle and its share of the load "
+                                         "with a {} % margin: needs >= {:.4g} N ({})",
+                                         thrust_max, pct, need, detail));
+  // The default thrust_max: blame a mass given with --set, else the heaviest share written.
+  const auto share = [](const LiftMass& m) { return m.shared_by > 0 ? m.kg / m.shared_by : m.kg; };
+  const LiftMass* blame = nullptr;
+  for (const LiftMass& m : masses)
+    if (!blame && s.overridden(m.path)) blame = &m;
+  for (const LiftMass& m : masses)
+    if (!blame || (!s.overridden(blame->path) && s.written(m.path) && share(m) > share(*blame)))
+      blame = &m;
+  s.fail_path(blame->path,
+              fmt::format("{} kg is too heavy for the default {} = {} N: the vehicle and its "
+                          "share of the load need >= {:.4g} N with a {} % margin ({}); set {} too",
+                          blame->kg, thrust_path, thrust_max, need, pct, detail, thrust_path));
+}
 
 // The sensor grid of the perfect profile, and the scenario-wide on-board sensors.
 void read_sensors_and_log(Section& root, SimRates& r, VehicleSensorParams& vs, bool with_gnss) {
@@ -106,10 +188,12 @@ void read_log(Section& root, SimRates& r) {
   const double rate = log.number("rate_hz", 1.0 / r.control_period, positive());
   r.log_period = 1.0 / rate;
   if (!is_multiple(r.log_period, r.dt))
-    log.fail("rate_hz",
-             fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
-                         "(got {} Hz)",
-                         r.dt, rate));
+    log.fail_either("rate_hz",
+                    fmt::format("its period 1/rate_hz must be a whole multiple of sim.dt = {} s "
+                                "(got {} Hz)",
+                                r.dt, rate),
+                    "sim.dt",
+                    default_period_conflict("log period 1/log.rate_hz", r.log_period, r.dt));
   log.finish();
 }
 
@@ -142,6 +226,8 @@ void read_single_lift(Section& root, Scenario& sc, long long seed_override) {
   m.initial.dtheta_L = li.number("dtheta_deg_s", 0.0) * kDeg;
   li.finish();
   load.finish();
+  check_lift(root, "uav.thrust_max", m.uav.thrust_max, m.plant.g,
+             {{"uav.mass", "uav", m.uav.mass, 0}, {"load.mass", "load", m.plant.m_L, 1}});
 
   read_wind(root.child("wind"), m.wind);
   read_sensors_and_log(root, m.rates, m.sensors);
@@ -234,7 +320,8 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
       const std::string n = c.text(key, "");
       const auto it = body_of.find(n);
       if (it == body_of.end())
-        c.fail(key, fmt::format("unknown body '{}' (bodies: uav1..uav{}, load)", n, uavs.size()));
+        c.fail(key,
+               fmt::format("unknown body {} (bodies: uav1..uav{}, load)", echo(n), uavs.size()));
       return it->second;
     };
     cs.body_a = body("from");
@@ -275,6 +362,19 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
     w.mb.cables.push_back(cs);
     w.initially_slack.push_back(slack);
   }
+  // Lift: each vehicle with its share of the load (shared by the vehicles on cables to it).
+  std::vector<bool> carries(uavs.size(), false);
+  for (const CableSpec& cs : w.mb.cables)
+    for (const auto& [a, b] : {std::pair{cs.body_a, cs.body_b}, std::pair{cs.body_b, cs.body_a}})
+      if (b == w.load && a < static_cast<int>(uavs.size()))
+        carries[static_cast<std::size_t>(a)] = true;
+  const int carriers = static_cast<int>(std::count(carries.begin(), carries.end(), true));
+  for (std::size_t k = 0; k < uavs.size(); ++k) {
+    const std::string u = fmt::format("uavs[{}]", k);
+    std::vector<LiftMass> masses{{u + ".mass", "uav", w.uavs[k].params.mass, 0}};
+    if (carries[k]) masses.push_back({"load.mass", "load", lb.mass, carriers});
+    check_lift(root, u + ".thrust_max", w.uavs[k].params.thrust_max, w.mb.g, masses);
+  }
   read_wind(root.child("wind"), w.wind);
   VehicleSensorParams all;
   read_sensors_and_log(root, w.rates, all);
@@ -302,15 +402,33 @@ void read_multibody(Section& root, Scenario& sc, long long seed_override) {
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
                        long long seed_override) {
   YAML::Node doc = load_file(file);
-  if (!doc.IsDefined() || doc.IsNull()) doc = YAML::Node(YAML::NodeType::Map);
+  const std::string f = printable(file, 4096);
+  // The document must be a mapping, before any --set walks into it.
+  if (!doc.IsDefined() || doc.IsNull())
+    throw ScenarioError(fmt::format(
+        "{}:1: the scenario file is empty (it must be a mapping of keys to values)", f));
+  if (!doc.IsMap())
+    throw ScenarioError(fmt::format("{}:{}: the scenario must be a mapping of keys to values", f,
+                                    std::max(doc.Mark().line + 1, 1)));
   auto src = std::make_shared<Source>();
   src->file = file;
   for (const std::string& o : overrides) apply_override(doc, o, *src);
+  src->root = doc;
   Scenario sc;
   sc.file = file;
   sc.resolved = YAML::Node(YAML::NodeType::Map);
   Section root(doc, "", src, sc.resolved);
-  sc.name = root.text("name", std::filesystem::path(file).stem().string());
+  // The name chooses the run folder (runs/NAME): a plain file name, also when it is the default,
+  // the file's stem.
+  const std::string stem = std::filesystem::path(file).stem().string();
+  sc.name = root.text("name", stem);
+  if (const std::string e = bad_name(sc.name); !e.empty()) {
+    const bool long_name = sc.name.size() > kMaxName;  // its length said, not echoed
+    if (root.has("name"))
+      root.fail("name", long_name ? e : fmt::format("{} (got {})", e, echo(sc.name)));
+    root.fail("name", fmt::format("the default name, the file name's stem {}, {}; set name",
+                                  echo(sc.name), e));
+  }
   sc.description = root.text("description", "");
   sc.family = root.choice("model", "single_lift", {"single_lift", "multibody", "recovery"});
   if (sc.family == "recovery")
@@ -320,6 +438,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   else
     read_single_lift(root, sc, seed_override);
   if (seed_override >= 0) sc.resolved["sim"]["seed"] = seed_override;
+  // Run-time sanity bounds, every family (io/sanity.hpp).
+  read_sanity(root.child("sanity"), sc.sanity);
   root.finish();
   return sc;
 }

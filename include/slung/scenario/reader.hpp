@@ -26,7 +26,17 @@ class ScenarioError : public std::runtime_error {
 struct Source {
   std::string file;
   std::set<std::string> overrides;  // dotted keys set with --set
+  YAML::Node root;                  // the document, overrides applied (for Section::written())
 };
+
+// A value as error messages echo it: quoted, control characters and bytes that are not UTF-8
+// escaped (\n, \xff), cut at max_chars characters ('aaaa…' (200000 characters)).
+std::string echo(const std::string& s, std::size_t max_chars = 80);
+// The same without the quotes and the count (key paths, file names in messages).
+std::string printable(const std::string& s, std::size_t max_chars = 120);
+bool valid_utf8(const std::string& s);
+// A number for a message: shortest round-trip text.
+std::string num(double v);
 
 // A constraint on a number; returns an empty string when v is acceptable.
 using Check = std::function<std::string(double v)>;
@@ -54,6 +64,11 @@ class Section {
   // A list of lists of whole numbers in [lo, hi], e.g. an adjacency list [[2, 3], [1], [1]].
   std::vector<std::vector<long>> integer_lists(const std::string& key, long lo, long hi);
   bool has(const std::string& key) const;
+  // Whether the user wrote a key of the document (a full dotted path such as "sim.dt" or
+  // "uavs[1].mass"), in the file or with --set; and whether --set gave it (or a mapping or
+  // list holding it).
+  bool written(const std::string& path) const;
+  bool overridden(const std::string& path) const;
   // Accepts a key without reading it (it is neither checked nor copied to the resolved tree).
   void allow(const std::string& key) { known_.insert(key); }
 
@@ -66,6 +81,13 @@ class Section {
 
   // An error located at this section's key (or the section itself when key is empty).
   [[noreturn]] void fail(const std::string& key, const std::string& msg) const;
+  // An error located at a key of any section (a full dotted path, e.g. "sim.dt").
+  [[noreturn]] void fail_path(const std::string& path, const std::string& msg) const;
+  // A check between this section's key and another key (a full path) failed: reported at key
+  // when the user wrote it (msg), else at other, whose value made key's default invalid
+  // (other_msg, which should name the default and say to set it).
+  [[noreturn]] void fail_either(const std::string& key, const std::string& msg,
+                                const std::string& other, const std::string& other_msg) const;
   std::string key_path(const std::string& key) const;
 
  private:
@@ -81,8 +103,17 @@ class Section {
   int key_line_ = 1;
 };
 
-// Loads a file; YAML syntax errors become ScenarioError with the file and line.
+// Loads a file (at most 16 MB) as one YAML document; unreadable files, syntax errors, a second
+// document and duplicate keys become ScenarioError with the file and line. An empty file (or
+// one of comments only) gives a null node.
 YAML::Node load_file(const std::string& file);
+
+// Rejects duplicate keys (yaml-cpp keeps both pairs, lookup returns the first), keys that are
+// not plain names, and trees too deep or too large (aliases expanded), at every level of n.
+// path: the dotted key path of n; override: the --set key when n is a --set value ("" for the
+// file).
+void check_tree(const YAML::Node& n, const std::string& path, const Source& src,
+                const std::string& override = "");
 
 // Applies "a.b.c=value" (value parsed as YAML) to the document; records the key in src.
 void apply_override(YAML::Node& root, const std::string& assignment, Source& src);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "slung/scenario/reader.hpp"
+#include "slung/scenario/sanity.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/recovery_sim.hpp"
 #include "slung/world/single_lift_sim.hpp"
@@ -23,6 +24,7 @@ struct Scenario {
   SingleLiftModel single_lift;
   MultibodySimModel multibody;
   RecoverySimModel recovery;
+  SanityParams sanity;  // run-time bounds (io/sanity.hpp)
   YAML::Node resolved;  // every value used, defaults filled in
 };
 
