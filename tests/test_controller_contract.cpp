@@ -6,10 +6,15 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <new>
+#include <string>
 
 #include "count_allocations.hpp"
 #include "slung/io/contract.hpp"
+#include "slung/io/run.hpp"
+#include "slung/io/session.hpp"
+#include "slung/scenario/scenario.hpp"
 
 using namespace slung;
 
@@ -64,4 +69,28 @@ TEST(ControllerContract, RegistryTakesOutsideTypesAndRefusesClashes) {
                std::invalid_argument);
   EXPECT_THROW(scenario::register_controller({"", {"multibody"}, "", nullptr, {}}),
                std::invalid_argument);
+}
+
+// `slung run`'s own loop: log.csv streamed row by row and the columns to the on-disk store, the
+// sanity checks on every row; after the first rows (buffers sized) no step allocates.
+TEST(StreamedRunSession, StepsWithoutAllocating) {
+  for (const std::string name : {"ch3_step", "ch7_design2"}) {
+    SCOPED_TRACE(name);
+    const scenario::Scenario sc = scenario::load_scenario(io::resolve_scenario(name), {});
+    const std::filesystem::path dir =
+        std::filesystem::path(SLUNG_TEST_TMP) / "session_alloc" / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    io::SessionOptions so;
+    so.log_file = (dir / "log.csv").string();
+    io::RunSession run(sc, so);
+    run.step(3000);
+    const long before = slung_test::allocations();
+    const long steps = run.step(20000);
+    const long allocs = slung_test::allocations() - before;
+    std::printf("[measured] streamed session %s: %ld steps, %ld allocations\n", name.c_str(), steps,
+                allocs);
+    EXPECT_EQ(steps, 20000);
+    EXPECT_EQ(allocs, 0);
+  }
 }

@@ -13,11 +13,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -49,6 +51,63 @@ std::uint64_t fnv(const std::vector<double>& col) {
     for (unsigned char c : b) h = (h ^ c) * 0x100000001B3ULL;
   }
   return h;
+}
+
+// What a run comes to against the sanity bounds, from its log: the deepest fall of a
+// multirotor, the load or the net below the lowest of them at the start, the largest
+// |cmd.F| / thrust_max (and the longest stretch over half the bound), the single-lift tracking
+// error |uav1.p - ref.p|, and the closest two multirotors come.
+struct Margins {
+  double fall_m = 0, command_ratio = 0, command_over_half_s = 0, tracking_m = 0,
+         separation_m = 1e300;
+};
+
+Margins margins(const scenario::Scenario& sc, const io::Series& s) {
+  std::vector<double> thrust;
+  if (sc.family == "recovery")
+    for (const auto& u : sc.recovery.uavs) thrust.push_back(u.params.thrust_max);
+  else if (sc.family == "multibody")
+    for (const auto& u : sc.multibody.uavs) thrust.push_back(u.params.thrust_max);
+  else
+    thrust.push_back(sc.single_lift.uav.thrust_max);
+  const auto& t = s["t"];
+  const std::size_t n = t.size(), nu = thrust.size();
+  const auto col = [&](const std::string& c) { return &s[c]; };
+  std::vector<const std::vector<double>*> z;
+  for (std::size_t k = 0; k < nu; ++k) z.push_back(col("uav" + std::to_string(k + 1) + ".p.z"));
+  for (const char* b : {"load.p.z", "net.p.z"})
+    if (s.has(b)) z.push_back(col(b));
+  Margins m;
+  double z0 = -1e300;
+  for (const auto* c : z) z0 = std::max(z0, (*c)[0]);
+  const auto vec = [&](const std::string& base, std::size_t i) {
+    return std::array<double, 3>{s[base + ".x"][i], s[base + ".y"][i], s[base + ".z"][i]};
+  };
+  const auto dist = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  };
+  std::vector<double> over_since(nu, -1);
+  const bool single = sc.family != "recovery" && sc.family != "multibody";
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto* c : z) m.fall_m = std::max(m.fall_m, (*c)[i] - z0);
+    for (std::size_t k = 0; k < nu; ++k) {
+      const std::string u = "uav" + std::to_string(k + 1);
+      const double r = dist(vec(u + ".cmd.F", i), {0, 0, 0}) / thrust[k];
+      m.command_ratio = std::max(m.command_ratio, r);
+      if (r > sc.sanity.max_command_ratio / 2) {
+        if (over_since[k] < 0) over_since[k] = t[i];
+        m.command_over_half_s = std::max(m.command_over_half_s, t[i] - over_since[k]);
+      } else {
+        over_since[k] = -1;
+      }
+      for (std::size_t j = k + 1; j < nu; ++j)
+        m.separation_m = std::min(
+            m.separation_m, dist(vec(u + ".p", i), vec("uav" + std::to_string(j + 1) + ".p", i)));
+    }
+    if (single && s.has("ref.p.x"))
+      m.tracking_m = std::max(m.tracking_m, dist(vec("uav1.p", i), vec("ref.p", i)));
+  }
+  return m;
 }
 
 std::map<std::string, std::map<std::string, Golden>> read_log_columns() {
@@ -169,6 +228,24 @@ TEST_P(GoldenRuns, KeepItsLogColumnsAndMetrics) {
     EXPECT_NEAR(ev[i].at("t").get<double>(), ev0[i].at("t").get<double>(), t_tol)
         << name << ": event " << i << " (" << ev0[i].at("kind") << ")";
   }
+  // The run-time sanity bounds (scenario/sanity.hpp) leave every bundled scenario a wide
+  // margin, measured here from the log: at least 2x on each.
+  const Margins mg = margins(sc, series);
+  const scenario::SanityParams& sp = sc.sanity;
+  EXPECT_LE(mg.fall_m, sp.max_fall_m / 2) << name << ": fall below the lowest start height";
+  // (The command bound is held for hold_s: the raw-RTK case peaks at 15x, for 0.06 s over 10x.)
+  EXPECT_LE(mg.command_over_half_s, sp.hold_s / 2)
+      << name << ": time with |cmd.F| over half the bound x thrust_max";
+  EXPECT_LE(mg.tracking_m, sp.max_tracking_error_m / 2) << name << ": |uav1.p - ref.p|";
+  EXPECT_GE(mg.separation_m, 2 * sp.min_separation_m) << name << ": multirotor separation";
+  std::printf(
+      "[measured] sanity margins %s: fall %.2f m (bound %g), command %.2f x thrust_max, over half "
+      "the bound for "
+      "%.2f s (bound %g x for %g s), tracking %.2f m (bound %g), separation %s m (bound %g)\n",
+      name.c_str(), mg.fall_m, sp.max_fall_m, mg.command_ratio, mg.command_over_half_s,
+      sp.max_command_ratio, sp.hold_s, mg.tracking_m, sp.max_tracking_error_m,
+      mg.separation_m < 1e300 ? std::to_string(mg.separation_m).substr(0, 5).c_str() : "-",
+      sp.min_separation_m);
   std::printf(
       "[measured] golden %s: %zu log columns, %zu metrics, %zu events; %d columns and %d "
       "metrics moved\n",

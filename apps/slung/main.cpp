@@ -1,6 +1,7 @@
 // slung command line: run, validate and list scenarios, seeded sweeps (sharded, merged), and
 // report on run folders or convert them (MCAP).
-// Exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input.
+// Exit codes: 0 ok, 1 the run failed (summary.json says why) or a write failed, 2 bad input,
+// 128 + N interrupted by signal N (130 SIGINT, 143 SIGTERM; the output says how far it got).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -8,8 +9,10 @@
 #include <iostream>
 #include <tuple>
 
+#include "slung/io/interrupt.hpp"
 #include "slung/io/mcap_export.hpp"
 #include "slung/io/run.hpp"
+#include "slung/io/run_folder.hpp"
 #include "slung/io/sweep.hpp"
 #include "slung/report/report.hpp"
 #include "slung/scenario/controllers.hpp"
@@ -21,6 +24,29 @@ using slung::scenario::ScenarioError;
 namespace {
 
 using slung::io::resolve_scenario;
+
+// A bad command-line value: exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A whole number in [lo, hi] from the command line (CLI11's own checks print ranges of 309
+// digits over two lines).
+std::uint64_t whole_number(const std::string& option, const std::string& text, std::uint64_t lo,
+                           std::uint64_t hi) {
+  const std::string shown = text.size() > 40 ? text.substr(0, 40) + "..." : text;
+  const bool digits = !text.empty() && text.size() <= 19 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  const std::string range = fmt::format("a whole number from {} to {}", lo, hi);
+  if (!digits) throw UsageError(fmt::format("{} {}: must be {}", option, shown, range));
+  const std::uint64_t v = std::stoull(text);
+  if (v < lo || v > hi) throw UsageError(fmt::format("{} {}: must be {}", option, shown, range));
+  return v;
+}
+
+int interrupted_exit(int sig) {
+  return 128 + sig;
+}
 
 // One HTML file from run folders; default DIR/report.html for one, ./report.html for several.
 int cmd_report(const std::vector<std::string>& dirs, std::string out) {
@@ -44,10 +70,21 @@ int cmd_run(const std::string& file, std::string out, long long seed,
             const std::string& mcap_compression) {
   const auto sc = slung::scenario::load_scenario(resolve_scenario(file), sets, seed);
   if (out.empty()) out = (fs::path("runs") / sc.name).string();
+  // The folder is ours until the report is written too.
+  slung::io::RunFolderLock lock(out);
+  lock.clear(slung::io::run_outputs());
   slung::io::RunOptions ro{out, true};
   ro.mcap = mcap;
   ro.mcap_compression = compression(mcap_compression);
+  ro.folder_locked = true;
   const auto res = slung::io::run_scenario(sc, ro);
+  if (res.interrupted) {
+    fmt::print(stderr,
+               "slung: run {}: wrote {}/ (log.csv to that time, summary.json with status "
+               "\"interrupted\")\n",
+               res.error, out);
+    return interrupted_exit(res.interrupted);
+  }
   if (!res.ok) {
     fmt::print(stderr, "slung: run failed: {}\n(partial output in {})\n", res.error, out);
     if (report) cmd_report({out}, "");
@@ -64,7 +101,25 @@ int cmd_run(const std::string& file, std::string out, long long seed,
 int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
               slung::io::SweepOptions opt) {
   opt.progress = true;
-  const auto res = slung::io::run_sweep(resolve_scenario(file), sets, opt);
+  // The scenario by its absolute path, so that --resume finds it from anywhere.
+  std::string path = resolve_scenario(file);
+  if (!opt.resume) {
+    std::error_code ec;
+    const fs::path abs = fs::absolute(path, ec);
+    if (!ec) path = abs.string();
+  }
+  const auto res = slung::io::run_sweep(path, sets, opt);
+  if (!res.complete) {
+    const int expected =
+        slung::io::shard_range(res.seeds_total, res.shard_index, res.shard_count).second -
+        slung::io::shard_range(res.seeds_total, res.shard_index, res.shard_count).first;
+    fmt::print(stderr,
+               "slung: sweep interrupted by {}: {} of {} runs done, in {}/sweep.json "
+               "(\"complete\": false); finish it with: slung sweep --resume {}\n",
+               slung::io::signal_name(res.interrupted), res.runs.size(), expected, opt.out_dir,
+               opt.out_dir);
+    return interrupted_exit(res.interrupted ? res.interrupted : 2);
+  }
   int failed = 0;
   for (const auto& r : res.runs) failed += r.ok ? 0 : 1;
   std::string shard;
@@ -110,6 +165,7 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out) {
     fmt::print(stderr, "slung: merge: {}\n", e.what());
     return 2;
   }
+  slung::io::RunFolderLock lock(out);
   slung::io::write_sweep_json(res, out);
   int failed = 0;
   for (const auto& r : res.runs) failed += r.ok ? 0 : 1;
@@ -153,14 +209,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "slung 0.1.0");
 
-  std::string file, out;
+  std::string file, out, seed_text;
   long long seed = -1;
   std::vector<std::string> sets;
   CLI::App* run = app.add_subcommand("run", "Simulate a scenario and write its output folder");
   run->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
   run->add_option("--out", out, "Output folder (default runs/NAME)");
-  run->add_option("--seed", seed, "Random seed (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed_text, "Random seed, 0 to 2147483647 (overrides sim.seed)");
   run->add_option("--set", sets, "Override a scenario key: --set uav.mass=2.2 (repeatable)");
   bool with_report = false;
   run->add_flag("--report", with_report, "Also write OUT/report.html (see 'slung report')");
@@ -184,14 +239,15 @@ int main(int argc, char** argv) {
   std::string sweep_out;
   CLI::App* swp = app.add_subcommand(
       "sweep", "Run N seeded variations of a scenario in parallel and write DIR/sweep.json");
-  swp->add_option("FILE", file, "Scenario file, or the name of a bundled scenario")->required();
-  swp->add_option("--seeds", sweep_opt.seeds, "Number of seeds (first_seed, first_seed + 1, ...)")
-      ->required()
-      ->check(CLI::PositiveNumber);
-  swp->add_option("--first-seed", sweep_opt.first_seed, "First seed (default 1)");
-  swp->add_option("--jobs", sweep_opt.jobs, "Worker threads (default: hardware cores)")
-      ->check(CLI::NonNegativeNumber);
-  swp->add_option("--out", sweep_out, "Output folder")->required();
+  std::string seeds_text, first_seed_text, jobs_text, resume_dir;
+  swp->add_option("FILE", file, "Scenario file, or the name of a bundled scenario");
+  swp->add_option("--seeds", seeds_text,
+                  "Number of seeds (first_seed, first_seed + 1, ...), 1 to 1000000");
+  swp->add_option("--first-seed", first_seed_text, "First seed (default 1; seeds 0 to 2147483647)");
+  swp->add_option("--jobs", jobs_text, "Worker threads, 1 to 256 (default: hardware cores)");
+  swp->add_option("--out", sweep_out, "Output folder");
+  swp->add_option("--resume", resume_dir,
+                  "Finish an interrupted sweep in DIR (runs only the seeds not done yet)");
   swp->add_flag("--keep-runs", sweep_opt.keep_runs, "Also write every run's folder (seed_NNNN)");
   swp->add_option("--set", sets, "Override a scenario key (repeatable)");
   std::string shard;
@@ -232,16 +288,49 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version print and exit 0; a bad command line is one line and exit 2.
     if (e.get_exit_code() == 0) return app.exit(e);
-    fmt::print(stderr, "slung: {}\n", e.what());
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    if (msg.size() > 200) msg = msg.substr(0, 200) + "...";
+    fmt::print(stderr, "slung: {}\n", msg);
     return 2;
   }
+  // SIGINT / SIGTERM end a run or a sweep cleanly (io/interrupt.hpp).
+  slung::io::install_interrupt_handlers();
   try {
-    if (run->parsed())
+    if (run->parsed()) {
+      if (!seed_text.empty())
+        seed = static_cast<long long>(whole_number("--seed", seed_text, 0, slung::io::kMaxSeed));
       return cmd_run(file, out, seed, sets, with_report, with_mcap, mcap_compression);
+    }
     if (cnv->parsed())
       return cmd_convert(convert_dir, convert_to, convert_out, convert_compression);
     if (rep->parsed()) return cmd_report(report_dirs, report_out);
     if (swp->parsed()) {
+      if (!resume_dir.empty()) {
+        if (!file.empty() || !seeds_text.empty() || !first_seed_text.empty() ||
+            !sweep_out.empty() || !sets.empty() || !shard.empty() || sweep_opt.keep_runs)
+          throw UsageError(
+              "sweep --resume DIR: give only --jobs with it (the rest is the interrupted "
+              "sweep's)");
+        slung::io::SweepResume r = slung::io::load_sweep_resume(resume_dir);
+        r.options.jobs =
+            jobs_text.empty()
+                ? 0
+                : static_cast<int>(whole_number("--jobs", jobs_text, 0, slung::io::kMaxJobs));
+        return cmd_sweep(r.file, r.overrides, std::move(r.options));
+      }
+      if (file.empty()) throw UsageError("sweep: FILE is required (or --resume DIR)");
+      if (seeds_text.empty()) throw UsageError("sweep: --seeds is required");
+      if (sweep_out.empty()) throw UsageError("sweep: --out is required");
+      sweep_opt.seeds = static_cast<int>(
+          whole_number("--seeds", seeds_text, 1, static_cast<std::uint64_t>(slung::io::kMaxSeeds)));
+      if (!first_seed_text.empty())
+        sweep_opt.first_seed =
+            whole_number("--first-seed", first_seed_text, 0, slung::io::kMaxSeed);
+      if (!jobs_text.empty())
+        sweep_opt.jobs =
+            static_cast<int>(whole_number("--jobs", jobs_text, 0, slung::io::kMaxJobs));
       sweep_opt.out_dir = sweep_out;
       if (!shard.empty()) {
         try {
@@ -271,6 +360,18 @@ int main(int argc, char** argv) {
     return cmd_list();
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "{}\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "slung: {}\n", e.what());
+    return 2;
+  } catch (const slung::io::OutputPathError& e) {
+    fmt::print(stderr, "slung: {}\n", e.what());
+    return 2;
+  } catch (const slung::io::MergeError& e) {
+    fmt::print(stderr, "slung: {}\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "slung: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "slung: error: {}\n", e.what());

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <string_view>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -794,9 +795,14 @@ struct McapRunWriter::Impl {
     }
   }
 
+  // The writer thread; when no thread can be made, the rows are written inline instead.
   void start_worker() {
     threaded = true;
-    worker = std::thread([this] { run_worker(); });
+    try {
+      worker = std::thread([this] { run_worker(); });
+    } catch (const std::system_error&) {
+      threaded = false;
+    }
   }
   void run_worker() {
     std::unique_lock<std::mutex> lock(mu);

@@ -12,9 +12,25 @@
 namespace slung::io {
 
 const std::vector<double>& Series::operator[](const std::string& name) const {
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return cols[i];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] != name) continue;
+    if (store) {
+      if (loaded_.size() != names.size()) loaded_.assign(names.size(), false);
+      if (cols.size() != names.size()) cols.resize(names.size());
+      if (!loaded_[i]) cols[i] = store->column(i), loaded_[i] = true;
+    }
+    return cols[i];
+  }
   throw std::out_of_range("no logged column " + name);
+}
+
+void Series::unload() const {
+  if (!store) return;
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (i < names.size() && names[i] != "t" && i < loaded_.size() && loaded_[i]) {
+      std::vector<double>().swap(cols[i]);
+      loaded_[i] = false;
+    }
 }
 
 bool Series::has(const std::string& name) const {
@@ -147,90 +163,111 @@ Metrics single_lift_metrics(const Series& s, const ReferenceLimits& lim) {
   // The Chapter 3 metrics need the backstepping controller's reference signals.
   if (!s.has("ref.raw.p.x")) return generic_single_lift_metrics(s);
   const double t_end = t.back();
-  const Col3 p(s, "uav1.p"), ref(s, "ref.p"), raw(s, "ref.raw.p"), raw_v(s, "ref.raw.v"),
-      raw_a(s, "ref.raw.a"), raw_j(s, "ref.raw.j"), shaped(s, "ref.shaped.p"), acc(s, "uav1.a");
-  const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
-  // Tracking of the commanded reference, and of the unshaped one.
+  // Each block reads its own columns and lets them go (s.unload()): with a log on disk
+  // (ColumnStore) only a few columns of a long run are in memory at once.
+  // Tracking of the commanded reference, and of the unshaped one; the lag behind the latter.
   tracking_metrics(s, m);
-  std::vector<double> e_raw;
-  for (std::size_t i = 0; i < n; ++i) e_raw.push_back(p.dist(i, raw, i));
-  m["raw_reference_error_rms_m"] = rms_of(e_raw);
-  // Limits actually reached by the unshaped reference, also as fractions of the limits.
-  double vmax = 0, amax = 0, jmax = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    vmax = std::max(vmax, raw_v.norm(i));
-    amax = std::max(amax, raw_a.norm(i));
-    jmax = std::max(jmax, raw_j.norm(i));
+  s.unload();
+  {
+    const Col3 p(s, "uav1.p"), raw(s, "ref.raw.p");
+    std::vector<double> e_raw;
+    for (std::size_t i = 0; i < n; ++i) e_raw.push_back(p.dist(i, raw, i));
+    m["raw_reference_error_rms_m"] = rms_of(e_raw);
+    m["lag_s"] = best_lag(t, p, raw);
   }
-  m["ref_speed_max_mps"] = vmax;
-  m["ref_accel_max_mps2"] = amax;
-  m["ref_speed_limit_ratio"] = vmax / lim.v_max;
-  m["ref_accel_limit_ratio"] = amax / lim.a_max;
-  m["ref_jerk_limit_ratio"] = jmax / lim.j_max;
+  s.unload();
+  // Limits actually reached by the unshaped reference, also as fractions of the limits.
+  {
+    const Col3 raw_v(s, "ref.raw.v"), raw_a(s, "ref.raw.a"), raw_j(s, "ref.raw.j");
+    double vmax = 0, amax = 0, jmax = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      vmax = std::max(vmax, raw_v.norm(i));
+      amax = std::max(amax, raw_a.norm(i));
+      jmax = std::max(jmax, raw_j.norm(i));
+    }
+    m["ref_speed_max_mps"] = vmax;
+    m["ref_accel_max_mps2"] = amax;
+    m["ref_speed_limit_ratio"] = vmax / lim.v_max;
+    m["ref_accel_limit_ratio"] = amax / lim.a_max;
+    m["ref_jerk_limit_ratio"] = jmax / lim.j_max;
+  }
+  s.unload();
   // Wind estimate against the true total external force (uav + load), both averaged over the
   // last 10 s (the load keeps swinging in the undamped cases, and the estimate with it).
-  const Col3 fu(s, "uav1.f_ext"), fl(s, "load.f_ext"), wh(s, "uav1.ctrl.w_hat");
-  Vector3 tr_mean{}, es_mean{};
-  double cnt10 = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (t[i] < t_end - 10.0) continue;
-    tr_mean[0] += (*fu.x)[i] + (*fl.x)[i];
-    tr_mean[1] += (*fu.y)[i] + (*fl.y)[i];
-    tr_mean[2] += (*fu.z)[i] + (*fl.z)[i];
-    es_mean[0] += (*wh.x)[i];
-    es_mean[1] += (*wh.y)[i];
-    es_mean[2] += (*wh.z)[i];
-    cnt10 += 1;
+  {
+    const Col3 fu(s, "uav1.f_ext"), fl(s, "load.f_ext"), wh(s, "uav1.ctrl.w_hat");
+    Vector3 tr_mean{}, es_mean{};
+    double cnt10 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (t[i] < t_end - 10.0) continue;
+      tr_mean[0] += (*fu.x)[i] + (*fl.x)[i];
+      tr_mean[1] += (*fu.y)[i] + (*fl.y)[i];
+      tr_mean[2] += (*fu.z)[i] + (*fl.z)[i];
+      es_mean[0] += (*wh.x)[i];
+      es_mean[1] += (*wh.y)[i];
+      es_mean[2] += (*wh.z)[i];
+      cnt10 += 1;
+    }
+    double wtrue = 0, werr = 0, west = 0;
+    for (int k = 0; k < 3; ++k) {
+      tr_mean[k] /= cnt10;
+      es_mean[k] /= cnt10;
+      wtrue += tr_mean[k] * tr_mean[k];
+      west += es_mean[k] * es_mean[k];
+      werr += (tr_mean[k] - es_mean[k]) * (tr_mean[k] - es_mean[k]);
+    }
+    m["disturbance_true_n"] = std::sqrt(wtrue);
+    m["disturbance_estimate_n"] = std::sqrt(west);
+    if (wtrue > 0) m["disturbance_estimate_error_pct"] = 100.0 * std::sqrt(werr / wtrue);
   }
-  double wtrue = 0, werr = 0, west = 0;
-  for (int k = 0; k < 3; ++k) {
-    tr_mean[k] /= cnt10;
-    es_mean[k] /= cnt10;
-    wtrue += tr_mean[k] * tr_mean[k];
-    west += es_mean[k] * es_mean[k];
-    werr += (tr_mean[k] - es_mean[k]) * (tr_mean[k] - es_mean[k]);
-  }
-  m["disturbance_true_n"] = std::sqrt(wtrue);
-  m["disturbance_estimate_n"] = std::sqrt(west);
-  if (wtrue > 0) m["disturbance_estimate_error_pct"] = 100.0 * std::sqrt(werr / wtrue);
+  s.unload();
   // The stop: the last instant the shaped reference still moves (> 1 cm/s).
   std::size_t i_stop = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    if (shaped.dist(i, shaped, i - 1) / (t[i] - t[i - 1]) > 0.01) i_stop = i;
+  {
+    const Col3 shaped(s, "ref.shaped.p");
+    for (std::size_t i = 1; i < n; ++i)
+      if (shaped.dist(i, shaped, i - 1) / (t[i] - t[i - 1]) > 0.01) i_stop = i;
+  }
+  s.unload();
   const double t_stop = t[i_stop];
   m["stop_time_s"] = t_stop;
-  // Residual swing: largest deviation of (phi_L, theta_L) from their mean over the 10 s
-  // after the stop (the mean is the steady angle that wind drag on the load holds).
-  double mph = 0, mth = 0, cnt = 0;
-  for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
-    mph += phi[i], mth += theta[i], cnt += 1;
-  mph /= std::max(cnt, 1.0);
-  mth /= std::max(cnt, 1.0);
-  double amp = 0;
-  for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
-    amp = std::max(amp, std::hypot(phi[i] - mph, theta[i] - mth));
-  m["residual_swing_amplitude_rad"] = amp;
-  m["residual_swing_window_s"] = std::min(10.0, t_end - t_stop);
-  // Swing about the quasi-static angles implied by the multirotor's horizontal acceleration,
-  // theta_qs = -atan(a_x / g), phi_qs = atan(a_y / g), from the start of motion to the stop.
-  std::size_t i_move = n;
-  for (std::size_t i = 0; i < n; ++i)
-    if (raw_v.norm(i) > 0.01) {
-      i_move = i;
-      break;
+  {
+    const auto &phi = s["load.phi_L"], &theta = s["load.theta_L"];
+    // Residual swing: largest deviation of (phi_L, theta_L) from their mean over the 10 s
+    // after the stop (the mean is the steady angle that wind drag on the load holds).
+    double mph = 0, mth = 0, cnt = 0;
+    for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
+      mph += phi[i], mth += theta[i], cnt += 1;
+    mph /= std::max(cnt, 1.0);
+    mth /= std::max(cnt, 1.0);
+    double amp = 0;
+    for (std::size_t i = i_stop; i < n && t[i] <= t_stop + 10.0; ++i)
+      amp = std::max(amp, std::hypot(phi[i] - mph, theta[i] - mth));
+    m["residual_swing_amplitude_rad"] = amp;
+    m["residual_swing_window_s"] = std::min(10.0, t_end - t_stop);
+    // Swing about the quasi-static angles implied by the multirotor's horizontal acceleration,
+    // theta_qs = -atan(a_x / g), phi_qs = atan(a_y / g), from the start of motion to the stop.
+    const Col3 raw_v(s, "ref.raw.v"), acc(s, "uav1.a");
+    std::size_t i_move = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (raw_v.norm(i) > 0.01) {
+        i_move = i;
+        break;
+      }
+    std::vector<double> sw;
+    for (std::size_t i = i_move; i <= i_stop && i < n; ++i) {
+      const double th_qs = -std::atan((*acc.x)[i] / 9.81);
+      const double ph_qs = std::atan((*acc.y)[i] / 9.81);
+      sw.push_back(std::hypot(theta[i] - th_qs, phi[i] - ph_qs));
     }
-  std::vector<double> sw;
-  for (std::size_t i = i_move; i <= i_stop && i < n; ++i) {
-    const double th_qs = -std::atan((*acc.x)[i] / 9.81);
-    const double ph_qs = std::atan((*acc.y)[i] / 9.81);
-    sw.push_back(std::hypot(theta[i] - th_qs, phi[i] - ph_qs));
+    m["swing_rms_rad"] = rms_of(sw);
+    m["manoeuvre_start_s"] = i_move < n ? t[i_move] : t_end;
   }
-  m["swing_rms_rad"] = rms_of(sw);
-  m["manoeuvre_start_s"] = i_move < n ? t[i_move] : t_end;
-  m["lag_s"] = best_lag(t, p, raw);
+  s.unload();
   double tmax = 0;
   for (double x : s["cable1.tension"]) tmax = std::max(tmax, x);
   m["tension_max_n"] = tmax;
+  s.unload();
   nav_metrics(s, 1, m);
   return m;
 }
@@ -259,6 +296,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, const Passiv
     out[l + "_error_max_last10s_m"] = last;
     out[l + "_distance_final_m"] = dist.back();
     worst_last = std::max(worst_last, last);
+    s.unload();
   }
   out["link_error_max_last10s_m"] = worst_last;
   out["link_error_max_after5s_m"] = worst_all;
@@ -269,6 +307,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, const Passiv
     const auto& err = s["link" + std::to_string(e + 1) + ".error"];
     for (std::size_t i = 0; i < n; ++i)
       if (t[i] >= 5.0) sq += err[i] * err[i], ++n_sq;
+    s.unload();
   }
   out["link_error_rms_after5s_m"] = n_sq ? std::sqrt(sq / static_cast<double>(n_sq)) : 0.0;
   // Scheduled radio outages: the peak link error from the start of each outage until 2 s after
@@ -282,6 +321,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, const Passiv
           if (t[i] >= o.start && t[i] <= o.end + 2.0) peak = std::max(peak, err[i]);
           if (t[i] >= o.start - 2.0 && t[i] < o.start) before = std::max(before, err[i]);
         }
+        s.unload();
       }
     out["link_error_max_outage_m"] = peak;
     out["link_error_max_before_outage_m"] = before;
@@ -320,6 +360,7 @@ void passivity_metrics(const Series& s, const MultibodySimModel& m, const Passiv
     for (std::size_t i = 0; i < n; ++i)
       if (t[i] >= t_end - 10.0) drag += Eigen::Vector3d((*fe.x)[i], (*fe.y)[i], 0), c2 += 1;
     wind_true.head<2>() += drag.head<2>() / c2 / static_cast<double>(m.uavs.size());
+    s.unload();
   }
   for (char c : saturated) sat_time += c;
   out["load_mass_estimate_kg"] = mass_est;
@@ -434,6 +475,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
         len_err = std::max(len_err, std::abs(len[k] - m.mb.cables[i].length));
       tmax = std::max(tmax, ten[k]);
     }
+    s.unload();
   }
   out["cable_length_error_max_m"] = len_err;
   out["tension_max_n"] = tmax;
@@ -467,6 +509,7 @@ Metrics multibody_metrics(const Series& s, const MultibodySimModel& m) {
     const double deg = cnt > 0 ? sum / cnt * 180.0 / 3.141592653589793 : 0.0;
     out[u + "_wire_alignment_error_deg"] = deg;
     worst_align = std::max(worst_align, deg);
+    s.unload();
   }
   out["wire_alignment_error_max_deg"] = worst_align;
   // The metrics of the thesis' controller families, from their parameters.

@@ -12,12 +12,17 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "slung/control/controllers.hpp"
 #include "slung/io/atomic_file.hpp"
+#include "slung/io/column_store.hpp"
+#include "slung/io/interrupt.hpp"
 #include "slung/io/mcap_export.hpp"
+#include "slung/io/run_folder.hpp"
+#include "slung/io/sanity.hpp"
 #include "slung/io/session.hpp"
 
 namespace slung::io {
@@ -49,12 +54,21 @@ std::string resolve_scenario(const std::string& arg) {
 
 namespace {
 
+// A bar on a terminal; elsewhere (a log file, a batch job) one line at most every 10 s.
 class Progress {
  public:
-  explicit Progress(bool on) : on_(on && isatty(STDERR_FILENO)) {}
-  void update(long done, long total) {
+  Progress(bool on, std::string what, double t_end)
+      : on_(on), tty_(isatty(STDERR_FILENO)), what_(std::move(what)), t_end_(t_end) {}
+  void update(long done, long total, double t) {
     if (!on_) return;
     const int pct = static_cast<int>(100 * done / std::max(total, 1L));
+    if (!tty_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_line_ < std::chrono::seconds(10)) return;
+      last_line_ = now;
+      std::fprintf(stderr, "slung: %s: t = %.1f of %g s (%d %%)\n", what_.c_str(), t, t_end_, pct);
+      return;
+    }
     if (pct == last_) return;
     last_ = pct;
     const int w = 40, fill = pct * w / 100;
@@ -64,12 +78,15 @@ class Progress {
     std::fflush(stderr);
   }
   void finish() {
-    if (on_ && last_ != 100) std::fputc('\n', stderr);
+    if (on_ && tty_ && last_ != 100 && last_ >= 0) std::fputc('\n', stderr);
   }
 
  private:
-  bool on_;
+  bool on_, tty_;
+  std::string what_;
+  double t_end_;
   int last_ = -1;
+  std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace
@@ -201,6 +218,22 @@ struct RunSession::Impl {
   bool finished = false;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   std::unique_ptr<McapRunWriter> mcap;  // streams run.mcap as the rows come (opt.mcap_file)
+  std::unique_ptr<AtomicFile> log;      // streams log.csv as the rows come (opt.log_file)
+  std::shared_ptr<ColumnStore> store;   // the recorded columns, on disk (with opt.log_file)
+  fmt::memory_buffer line;
+  int interrupted = 0;  // the signal that stopped the run
+  std::unique_ptr<SanityMonitor> sanity;
+
+  // log.csv's row: each value in the shortest form that reads back to the same double.
+  void write_line(const double* v, std::size_t n) {
+    line.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i) line.push_back(',');
+      fmt::format_to(std::back_inserter(line), "{}", v[i]);
+    }
+    line.push_back('\n');
+    log->write(line.data(), line.size());
+  }
 
   // summary.json's bodies and cables now (a released net's cables end at their release length).
   void describe(nlohmann::json& j) const {
@@ -225,16 +258,25 @@ struct RunSession::Impl {
     return f(std::as_const(*single));
   }
 
-  // One row at the current state; false when a value is non-finite.
+  // One row at the current state; false when a value is non-finite (error set) or the row
+  // breaks a sanity bound (the row is logged, then the run ends).
   template <class Sim>
   bool emit(Sim& sim) {
     sim.log_row(row.data());
     for (double v : row)
-      if (!std::isfinite(v)) return false;
-    if (opt.record_log)
+      if (!std::isfinite(v)) {
+        error = fmt::format("a logged value became non-finite at t = {} s", sim.state().t);
+        return false;
+      }
+    const bool sane = sanity->check(row.data());
+    if (!sane) error = "physically absurd: " + sanity->error();
+    if (store)
+      store->add_row(row.data());
+    else if (opt.record_log)
       for (std::size_t i = 0; i < row.size(); ++i) series.cols[i].push_back(row[i]);
+    if (log) write_line(row.data(), row.size());
     if (mcap) mcap->add_row(row.data());
-    return true;
+    return sane;
   }
 
   // The loop of a run: log at log ticks, step, stop at the end or at the first failure.
@@ -244,7 +286,6 @@ struct RunSession::Impl {
     long taken = 0;
     while (!finished && taken < n) {
       if (sim.log_due() && !emit(sim)) {
-        error = fmt::format("a logged value became non-finite at t = {} s", sim.state().t);
         finished = true;
         break;
       }
@@ -261,6 +302,13 @@ struct RunSession::Impl {
       events.watch(sim);
       if (opt.stop && opt.stop->requested) {
         error = opt.stop->reason;
+        finished = true;
+        break;
+      }
+      // SIGINT / SIGTERM (io/interrupt.hpp): end here, after a whole step.
+      if (const int sig = interrupt_signal(); sig != 0) {
+        interrupted = sig;
+        error = fmt::format("interrupted by {} at t = {} s", signal_name(sig), sim.state().t);
         finished = true;
         break;
       }
@@ -283,8 +331,20 @@ RunSession::RunSession(const scenario::Scenario& s, SessionOptions opt)
     m.single = std::make_unique<SingleLiftSim>(m.sc.single_lift, s.seed, m.opt.controllers);
   m.names = m.visit([](auto& sim) { return sim.columns(); });
   m.row.assign(m.names.size(), 0.0);
+  m.sanity = std::make_unique<SanityMonitor>(m.sc, m.names);
   m.series.names = m.names;
   m.series.cols.assign(m.names.size(), {});
+  if (!m.opt.log_file.empty()) {
+    m.log = std::make_unique<AtomicFile>(m.opt.log_file);
+    std::string head;
+    for (const std::string& n : m.names) head += (head.empty() ? "" : ",") + n;
+    m.log->write(head + "\n");
+    if (m.opt.record_log) {
+      m.store =
+          std::make_shared<ColumnStore>(fs::path(m.opt.log_file).parent_path(), m.names.size());
+      m.series.store = m.store;
+    }
+  }
   if (!m.opt.mcap_file.empty()) {
     nlohmann::json bodies_and_cables;  // the MCAP's cable colour scale
     m.describe(bodies_and_cables);
@@ -369,14 +429,14 @@ Series RunSession::release_series() {
 
 namespace {
 
-// log.csv: the header, then one line per row, each value in the shortest form that reads back
-// to the same double.
-void write_log(const fs::path& p, const Series& series) {
-  AtomicFile f(p);
+// log.csv from rows held in memory: the header, then one line per row, each value in the
+// shortest form that reads back to the same double. Returned written, not yet in place.
+std::unique_ptr<AtomicFile> write_log(const fs::path& p, const Series& series) {
+  auto f = std::make_unique<AtomicFile>(p);
   std::string head;
   for (const std::string& n : series.names) head += (head.empty() ? "" : ",") + n;
   head += "\n";
-  f.write(head);
+  f->write(head);
   fmt::memory_buffer line;
   const std::size_t rows = series.rows();
   for (std::size_t r = 0; r < rows; ++r) {
@@ -386,9 +446,9 @@ void write_log(const fs::path& p, const Series& series) {
       fmt::format_to(std::back_inserter(line), "{}", series.cols[i][r]);
     }
     line.push_back('\n');
-    f.write(line.data(), line.size());
+    f->write(line.data(), line.size());
   }
-  f.commit();
+  return f;
 }
 
 }  // namespace
@@ -404,10 +464,17 @@ RunResult RunSession::finish(const RunOptions& opt) {
   json j;
   m.describe(j);
   const fs::path out(opt.out_dir);
-  if (opt.write_files) {
-    fs::create_directories(out);
-    write_log(out / "log.csv", m.series);
+  // A folder not locked by the caller (the Python module's finish(out)) is locked here.
+  std::optional<RunFolderLock> lock;
+  if (opt.write_files && !opt.folder_locked) {
+    lock.emplace(out);
+    lock->clear(run_outputs());
   }
+  // log.csv closed (not yet in place): it appears with summary.json, below.
+  std::unique_ptr<AtomicFile> log_file = std::move(m.log);
+  if (opt.write_files && !log_file) log_file = write_log(out / "log.csv", m.series);
+  if (log_file) log_file->close();
+  if (m.store) m.store->flush();
   const scenario::Scenario& s = m.sc;
   std::string integrator;
   if (m.recovery) {
@@ -460,8 +527,15 @@ RunResult RunSession::finish(const RunOptions& opt) {
   j["description"] = s.description;
   j["family"] = s.family;
   j["seed"] = s.seed;
-  j["status"] = res.ok ? "ok" : "failed";
+  res.interrupted = m.interrupted;
+  j["status"] = res.ok ? "ok" : m.interrupted ? "interrupted" : "failed";
   if (!res.ok) j["error"] = res.error;
+  if (!m.sanity->kind().empty())
+    j["sanity"] = {{"bound", m.sanity->kind()}, {"time_s", m.sanity->time()}};
+  if (m.interrupted) {
+    j["interrupted_at_s"] = t();
+    j["signal"] = signal_name(m.interrupted);
+  }
   j["duration_s"] = t();
   j["physics_steps"] = res.physics_steps;
   j["wall_time_s"] = res.wall_time_s;
@@ -470,37 +544,56 @@ RunResult RunSession::finish(const RunOptions& opt) {
   j["events"] = m.events.list;
   j["metrics"] = json::object();
   for (const auto& [k, v] : res.metrics) j["metrics"][k] = v;
-  res.summary = j.dump(2) + "\n";
+  // (Text from the scenario that is not UTF-8 is replaced, never an exception at the end.)
+  res.summary = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const std::string yaml = opt.write_files ? scenario::resolved_yaml(s) : std::string();
-  if (opt.write_files) {
-    write_text_file(out / "summary.json", res.summary);
-    write_text_file(out / "scenario.yaml", yaml);
-  }
-  // run.mcap: the same file `slung convert OUT --to mcap` makes from the folder.
+  // run.mcap: the same file `slung convert OUT --to mcap` makes from the folder; finished
+  // before the folder's own files appear, so that a failure there leaves none of them.
   if (m.mcap) {
     m.mcap->finish(j, res.summary, yaml);
     m.mcap.reset();
+  }
+  if (opt.write_files) {
+    // Every file written and closed before any appears; summary.json, which says the folder
+    // is complete, last.
+    AtomicFile summary(out / "summary.json"), resolved(out / "scenario.yaml");
+    summary.write(res.summary);
+    resolved.write(yaml);
+    summary.close();
+    resolved.close();
+    if (log_file) log_file->publish();
+    resolved.publish();
+    summary.publish();
+  } else if (log_file) {
+    log_file->publish();
   }
   return res;
 }
 
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
-  // An output folder that cannot be made fails before the run, not after it.
-  if (opt.write_files) fs::create_directories(opt.out_dir);
+  // The folder is made and locked before the run, and an earlier run's files in it removed.
+  std::optional<RunFolderLock> lock;
+  RunOptions fo = opt;
+  if (opt.write_files && !opt.folder_locked) {
+    lock.emplace(opt.out_dir);
+    lock->clear(run_outputs());
+    fo.folder_locked = true;
+  }
   SessionOptions so;
   if (opt.mcap && opt.write_files) {
     so.mcap_file = (fs::path(opt.out_dir) / "run.mcap").string();
     so.mcap_compression = opt.mcap_compression;
   }
+  if (opt.write_files) so.log_file = (fs::path(opt.out_dir) / "log.csv").string();
   RunSession run(s, std::move(so));
-  Progress bar(opt.progress);
+  Progress bar(opt.progress, "run " + s.name, scenario::duration(s));
   const long total = run.total_steps();
   while (!run.finished()) {
     run.step(1024);
-    bar.update(run.tick(), total);
+    bar.update(run.tick(), total, run.t());
   }
   bar.finish();
-  return run.finish(opt);
+  return run.finish(fo);
 }
 
 }  // namespace slung::io

@@ -15,12 +15,16 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
+#include <system_error>
 #include <thread>
 #include <tuple>
 
 #include "slung/io/atomic_file.hpp"
+#include "slung/io/interrupt.hpp"
 #include "slung/io/run.hpp"
+#include "slung/io/run_folder.hpp"
 #include "slung/scenario/scenario.hpp"
 
 namespace slung::io {
@@ -81,6 +85,7 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
     const RunResult rr = run_scenario(sc, ro);
     run.ok = rr.ok;
     run.error = rr.error;
+    run.interrupted = rr.interrupted;
     run.wall_time_s = rr.wall_time_s;
     run.abort_reason = rr.abort_reason;
     const auto get = [&](const char* k, double def) {
@@ -108,10 +113,73 @@ void tally(SweepResult& r) {
   std::tie(r.wilson_low, r.wilson_high) = wilson_interval(r.successes, n);
 }
 
+namespace {
+
+// per_run.jsonl's first line: the sweep as asked for, so --resume can run the rest.
+json journal_header(const std::string& file, const std::vector<std::string>& overrides,
+                    const SweepOptions& opt, int total) {
+  return {{"sweep",
+           {{"file", file},
+            {"overrides", overrides},
+            {"seeds_total", total},
+            {"first_seed", opt.first_seed},
+            {"shard", {{"index", opt.shard_index}, {"count", opt.shard_count}}},
+            {"keep_runs", opt.keep_runs}}}};
+}
+
+// The journal: one JSON line per finished run, flushed at once (checked).
+class Journal {
+ public:
+  Journal(const fs::path& p, bool append) : path_(p) {
+    f_ = std::fopen(p.c_str(), append ? "a" : "w");
+    if (!f_)
+      throw std::runtime_error(
+          fmt::format("cannot write {}: {}", short_path(p.string()), std::strerror(errno)));
+  }
+  ~Journal() {
+    if (f_) std::fclose(f_);
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  // Empty, or the error.
+  std::string line(const json& j) {
+    const std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+    if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0)
+      return fmt::format("cannot write {}: {}", short_path(path_.string()),
+                         std::strerror(errno ? errno : EIO));
+    return {};
+  }
+  std::string close() {
+    std::FILE* f = f_;
+    f_ = nullptr;
+    if (f && std::fclose(f) != 0)
+      return fmt::format("cannot write {}: {}", short_path(path_.string()), std::strerror(errno));
+    return {};
+  }
+
+ private:
+  fs::path path_;
+  std::FILE* f_ = nullptr;
+};
+
+}  // namespace
+
 SweepResult run_sweep(const std::string& file, const std::vector<std::string>& overrides,
                       const SweepOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int total = std::max(0, opt.seeds);
+  if (opt.seeds < 1 || opt.seeds > kMaxSeeds)
+    throw std::invalid_argument(
+        fmt::format("--seeds {}: must be from 1 to {} (for more, split the sweep with --shard I/K)",
+                    opt.seeds, kMaxSeeds));
+  if (opt.first_seed > kMaxSeed ||
+      opt.first_seed + static_cast<std::uint64_t>(opt.seeds - 1) > kMaxSeed)
+    throw std::invalid_argument(
+        fmt::format("--first-seed {} with --seeds {}: the seeds must be from 0 to {}",
+                    opt.first_seed, opt.seeds, kMaxSeed));
+  if (opt.jobs < 0 || opt.jobs > kMaxJobs)
+    throw std::invalid_argument(
+        fmt::format("--jobs {}: must be from 1 to {} (0: one per core)", opt.jobs, kMaxJobs));
+  const int total = opt.seeds;
   const auto [begin, end] = shard_range(total, opt.shard_index, opt.shard_count);
   // Parse once up front so bad input fails before any thread starts.
   const scenario::Scenario first =
@@ -123,36 +191,185 @@ SweepResult run_sweep(const std::string& file, const std::vector<std::string>& o
   res.shard_count = opt.shard_count;
   res.seeds_total = total;
   res.first_seed = opt.first_seed;
+  res.file = file;
+  res.keep_runs = opt.keep_runs;
   const int n = end - begin;
-  res.runs.resize(static_cast<std::size_t>(n));
+  std::vector<SweepRun> runs(static_cast<std::size_t>(n));
+  std::vector<char> have(static_cast<std::size_t>(n), 0);
+  // A resumed sweep: the runs already done keep their place.
+  for (const SweepRun& r : opt.completed) {
+    const long long i = static_cast<long long>(r.seed) - static_cast<long long>(opt.first_seed) -
+                        static_cast<long long>(begin);
+    if (i < 0 || i >= n) continue;
+    runs[static_cast<std::size_t>(i)] = r;
+    have[static_cast<std::size_t>(i)] = 1;
+  }
   int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency());
   jobs = std::max(1, std::min(jobs, std::max(n, 1)));
   res.jobs = jobs;
-  if (!opt.out_dir.empty()) fs::create_directories(opt.out_dir);
+  // The folder: locked for the sweep; a fresh sweep clears an earlier one's files.
+  std::optional<RunFolderLock> lock;
+  std::unique_ptr<Journal> journal;
+  if (!opt.out_dir.empty()) {
+    lock.emplace(opt.out_dir);
+    if (!opt.resume) lock->clear(sweep_outputs());
+    const fs::path jp = fs::path(opt.out_dir) / "per_run.jsonl";
+    journal = std::make_unique<Journal>(jp, opt.resume);
+    // A journal without its first line is no journal: it goes.
+    if (!opt.resume)
+      if (const std::string e = journal->line(journal_header(file, overrides, opt, total));
+          !e.empty()) {
+        journal.reset();
+        std::error_code ec;
+        fs::remove(jp, ec);
+        throw std::runtime_error(e);
+      }
+  }
   std::atomic<int> next{0}, done{0};
+  std::atomic<bool> stop_all{false};
+  for (char h : have) done += h;
+  res.resumed = done;
   std::mutex io_mutex;
+  std::string write_error;
   const bool tty = opt.progress && isatty(STDERR_FILENO);
+  auto last_line = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (int i = next++; i < n; i = next++) {
+      if (stop_all || interrupt_signal() != 0) break;
+      const auto ui = static_cast<std::size_t>(i);
+      if (have[ui]) continue;
       const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(begin + i);
-      res.runs[static_cast<std::size_t>(i)] =
-          run_sweep_seed(file, overrides, seed, opt.keep_runs, opt.out_dir);
+      SweepRun r = run_sweep_seed(file, overrides, seed, opt.keep_runs, opt.out_dir);
+      if (r.interrupted) break;  // cut short: not a result
+      std::lock_guard<std::mutex> lock_io(io_mutex);
+      runs[ui] = std::move(r);
+      have[ui] = 1;
+      if (journal)
+        if (std::string e = journal->line(sweep_run_json(runs[ui])); !e.empty()) {
+          write_error = std::move(e);
+          stop_all = true;
+        }
       const int d = ++done;
       if (tty) {
-        std::lock_guard<std::mutex> lock(io_mutex);
         std::fprintf(stderr, "\rsweep: %d/%d runs", d, n);
         if (d == n) std::fputc('\n', stderr);
         std::fflush(stderr);
+      } else if (opt.progress &&
+                 std::chrono::steady_clock::now() - last_line >= std::chrono::seconds(10)) {
+        last_line = std::chrono::steady_clock::now();
+        std::fprintf(stderr, "sweep: %d/%d runs\n", d, n);
       }
     }
   };
+  // Workers; one that cannot be started stops the others after their current run.
   std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  std::string thread_error;
+  for (int j = 0; j < jobs; ++j) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      thread_error =
+          fmt::format("cannot start worker thread {} of {} ({})", j + 1, jobs, e.code().message());
+      stop_all = true;
+      break;
+    }
+  }
   for (std::thread& th : pool) th.join();
+  if (tty && done < n) std::fputc('\n', stderr);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (have[i]) res.runs.push_back(std::move(runs[i]));
+  res.complete = static_cast<int>(res.runs.size()) == n;
+  res.interrupted = res.complete ? 0 : interrupt_signal();
   tally(res);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!opt.out_dir.empty()) write_sweep_json(res, opt.out_dir);
+  if (journal) {
+    if (std::string e = journal->close(); !e.empty() && write_error.empty()) write_error = e;
+  }
+  if (!write_error.empty()) throw std::runtime_error(write_error);
+  if (!opt.out_dir.empty()) {
+    write_sweep_json(res, opt.out_dir);
+    // Complete: sweep.json holds every run, the journal goes.
+    std::error_code ec;
+    if (res.complete) fs::remove(fs::path(opt.out_dir) / "per_run.jsonl", ec);
+  }
+  if (!thread_error.empty())
+    throw std::runtime_error(
+        opt.out_dir.empty()
+            ? thread_error
+            : fmt::format("{}; the {} runs done are in {}: finish with slung sweep --resume {}",
+                          thread_error, res.runs.size(), short_path(opt.out_dir),
+                          short_path(opt.out_dir)));
   return res;
+}
+
+SweepResume load_sweep_resume(const std::string& dir) {
+  const fs::path jp = fs::path(dir) / "per_run.jsonl", sp = fs::path(dir) / "sweep.json";
+  SweepResume r;
+  r.options.resume = true;
+  r.options.out_dir = dir;
+  std::error_code ec;
+  const auto header = [&](const json& h, const std::string& where) {
+    try {
+      r.file = h.at("file").get<std::string>();
+      r.overrides = h.at("overrides").get<std::vector<std::string>>();
+      r.options.seeds = h.at("seeds_total").get<int>();
+      r.options.first_seed = h.at("first_seed").get<std::uint64_t>();
+      r.options.shard_index = h.at("shard").at("index").get<int>();
+      r.options.shard_count = h.at("shard").at("count").get<int>();
+      r.options.keep_runs = h.at("keep_runs").get<bool>();
+    } catch (const json::exception& e) {
+      throw MergeError(fmt::format("{}: not a sweep to resume ({})", where, e.what()));
+    }
+  };
+  if (fs::exists(jp, ec)) {
+    std::ifstream in(jp);
+    if (!in) throw MergeError(fmt::format("cannot read {}", short_path(jp.string())));
+    std::string line;
+    int no = 0;
+    while (std::getline(in, line)) {
+      ++no;
+      const std::string where = fmt::format("{}:{}", short_path(jp.string()), no);
+      json j;
+      try {
+        j = json::parse(line);
+      } catch (const json::exception&) {
+        // A line cut by a crash at the end: that run is done again.
+        if (in.peek() == EOF) break;
+        throw MergeError(where + ": malformed line");
+      }
+      if (no == 1) {
+        if (!j.contains("sweep")) throw MergeError(where + ": not a sweep journal");
+        header(j.at("sweep"), where);
+        continue;
+      }
+      try {
+        r.options.completed.push_back(sweep_run_from_json(j));
+      } catch (const json::exception& e) {
+        throw MergeError(fmt::format("{}: not a run ({})", where, e.what()));
+      }
+    }
+    if (no == 0) throw MergeError(short_path(jp.string()) + ": empty");
+    return r;
+  }
+  std::ifstream in(sp);
+  if (!in)
+    throw MergeError(fmt::format("{}: no sweep to resume there (no per_run.jsonl or sweep.json)",
+                                 short_path(dir)));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::exception&) {
+    throw MergeError(short_path(sp.string()) + ": malformed JSON");
+  }
+  if (j.value("complete", true))
+    throw MergeError(
+        fmt::format("{}: the sweep is complete: nothing to resume", short_path(sp.string())));
+  if (!j.contains("resume")) throw MergeError(short_path(sp.string()) + ": not a sweep to resume");
+  header(j.at("resume"), short_path(sp.string()));
+  for (const SweepRun& x : sweep_from_json(j).runs) r.options.completed.push_back(x);
+  return r;
 }
 
 namespace {
@@ -222,11 +439,28 @@ json sweep_json_object(const SweepResult& r) {
   json runs = json::array();
   for (const SweepRun& x : r.runs) runs.push_back(sweep_run_json(x));
   j["per_run"] = runs;
+  // An interrupted sweep says so, and what --resume needs; a resumed one, how many it reused.
+  j["complete"] = r.complete;
+  if (r.resumed > 0) j["resumed_runs"] = r.resumed;
+  if (!r.complete) {
+    j["missing_runs"] =
+        (r.seeds_total > 0 ? shard_range(r.seeds_total, r.shard_index, r.shard_count).second -
+                                 shard_range(r.seeds_total, r.shard_index, r.shard_count).first
+                           : 0) -
+        static_cast<int>(r.runs.size());
+    if (r.interrupted) j["signal"] = signal_name(r.interrupted);
+    j["resume"] = {{"file", r.file},
+                   {"overrides", r.overrides},
+                   {"seeds_total", r.seeds_total},
+                   {"first_seed", r.first_seed},
+                   {"shard", {{"index", r.shard_index}, {"count", r.shard_count}}},
+                   {"keep_runs", r.keep_runs}};
+  }
   return j;
 }
 
 std::string sweep_json(const SweepResult& r) {
-  return sweep_json_object(r).dump(2) + "\n";
+  return sweep_json_object(r).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 SweepResult sweep_from_json(const json& j) {
@@ -245,6 +479,7 @@ SweepResult sweep_from_json(const json& j) {
     r.seeds_total = it->at("seeds_total").get<int>();
     r.first_seed = it->at("first_seed").get<std::uint64_t>();
   }
+  r.complete = j.value("complete", true);
   tally(r);
   return r;
 }
@@ -291,6 +526,11 @@ SweepResult merge_sweeps(const std::vector<std::string>& dirs) {
     } catch (const json::exception& e) {
       throw MergeError(fmt::format("{}: not a sweep.json ({})", p.string(), e.what()));
     }
+    if (!parts.back().complete)
+      throw MergeError(
+          fmt::format("{}: the sweep was interrupted (\"complete\": false): finish it "
+                      "with slung sweep --resume {}",
+                      p.string(), d));
   }
   // One sweep: the first folder's case, and every other folder's the same.
   const SweepResult& a = parts.front();

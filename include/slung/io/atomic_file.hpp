@@ -12,7 +12,8 @@ namespace slung::io {
 
 class AtomicFile {
  public:
-  // Opens FINAL.tmp for writing; throws std::runtime_error ("cannot write FILE: reason").
+  // Opens FINAL.tmp.PID.N (unique per process and file) for writing; throws std::runtime_error
+  // ("cannot write FILE: reason").
   explicit AtomicFile(const std::filesystem::path& final_path);
   // Not committed: closes and removes the temporary.
   ~AtomicFile();
@@ -25,13 +26,21 @@ class AtomicFile {
   void write(const void* data, std::size_t n);
   void write(const std::string& s) { write(s.data(), s.size()); }
   // Flushes and closes (checked), then renames the temporary to the final name.
-  void commit();
+  void commit() {
+    close();
+    publish();
+  }
+  // The two halves of commit(), for a set of files that appear together: close() every one
+  // (any failure throws and the destructors remove the temporaries), then publish() each.
+  void close();
+  void publish();
   const std::filesystem::path& path() const { return final_; }
 
  private:
   [[noreturn]] void fail(const char* what);
   std::filesystem::path final_, tmp_;
   std::FILE* f_ = nullptr;
+  bool closed_ = false;  // closed, not yet published
 };
 
 // text -> p through an AtomicFile.

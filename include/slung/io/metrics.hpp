@@ -2,21 +2,31 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "slung/io/column_store.hpp"
 #include "slung/world/multibody_sim.hpp"
 #include "slung/world/recovery_sim.hpp"
 
 namespace slung::io {
 
-// Columns of a run held in memory, by name.
+// Columns of a run by name: held in memory, or read on first use from a ColumnStore on disk
+// (a long run's log: only the columns a metric asks for are ever in memory).
 struct Series {
   std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
+  mutable std::vector<std::vector<double>> cols;  // with a store: filled on first use
+  std::shared_ptr<const ColumnStore> store;
   const std::vector<double>& operator[](const std::string& name) const;
   bool has(const std::string& name) const;
-  std::size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
+  // With a store: frees every column read so far but "t" (references to them dangle); in
+  // memory: nothing.
+  void unload() const;
+  std::size_t rows() const { return store ? store->rows() : cols.empty() ? 0 : cols[0].size(); }
+
+ private:
+  mutable std::vector<bool> loaded_;
 };
 
 // Metric name (with unit suffix) -> value.

@@ -18,6 +18,9 @@ struct RunOptions {
   bool write_files = true;  // false: simulate and compute metrics only (sweeps)
   bool mcap = false;        // also OUT/run.mcap (io/mcap_export.hpp, docs/mcap.md)
   mcap::Compression mcap_compression = mcap::Compression::kZstd;
+  // The caller holds out_dir's RunFolderLock (io/run_folder.hpp) and has cleared it; else
+  // run_scenario() takes the lock itself.
+  bool folder_locked = false;
 };
 
 struct RunResult {
@@ -28,9 +31,12 @@ struct RunResult {
   double wall_time_s = 0;
   std::string abort_reason = "none";  // recovery family: the failsafe that aborted, or "none"
   std::string summary;                // summary.json's text
+  int interrupted = 0;                // the signal that interrupted the run (io/interrupt.hpp)
 };
 
 // Simulates s; writes the folder; returns ok = false when the run failed (summary says why).
+// Throws OutputPathError (io/run_folder.hpp) when out_dir cannot be used, std::runtime_error
+// naming the file when a write fails (nothing that looks complete is left).
 RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
 
 // A scenario argument: a file path, or the name of a bundled scenario (with or without .yaml).

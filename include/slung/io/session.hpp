@@ -32,6 +32,9 @@ struct SessionOptions {
   // completed by finish().
   std::string mcap_file;
   mcap::Compression mcap_compression = mcap::Compression::kZstd;
+  // When set, log.csv is written there as the rows come (under a temporary name until finish()),
+  // and the recorded columns are kept in a ColumnStore in its folder rather than in memory.
+  std::string log_file;
 };
 
 class RunSession {

@@ -17,17 +17,6 @@
 
 namespace slung::io {
 
-struct SweepOptions {
-  int seeds = 10;
-  std::uint64_t first_seed = 1;
-  int jobs = 0;            // 0: std::thread::hardware_concurrency()
-  std::string out_dir;     // DIR/sweep.json (empty: nothing written)
-  bool keep_runs = false;  // also write every run's folder DIR/seed_NNNN
-  bool progress = false;   // progress on stderr when it is a terminal
-  int shard_index = 1;     // run only shard shard_index (1-based) of shard_count
-  int shard_count = 1;
-};
-
 struct SweepRun {
   std::uint64_t seed = 0;
   bool ok = false;
@@ -39,6 +28,21 @@ struct SweepRun {
   double catch_edge_distance_m = 0.0;
   std::string abort_reason = "none";
   double wall_time_s = 0.0;
+  int interrupted = 0;  // the run was cut by this signal (io/interrupt.hpp): not a result
+};
+
+struct SweepOptions {
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  int jobs = 0;            // 0: std::thread::hardware_concurrency()
+  std::string out_dir;     // DIR/sweep.json (empty: nothing written)
+  bool keep_runs = false;  // also write every run's folder DIR/seed_NNNN
+  bool progress = false;   // progress on stderr when it is a terminal
+  int shard_index = 1;     // run only shard shard_index (1-based) of shard_count
+  int shard_count = 1;
+  // Runs already done (a resumed sweep, load_sweep_resume()): not run again, kept as they are.
+  std::vector<SweepRun> completed;
+  bool resume = false;  // out_dir holds an interrupted sweep: keep its files
 };
 
 struct SweepResult {
@@ -55,7 +59,31 @@ struct SweepResult {
   int shard_index = 1, shard_count = 1;
   int seeds_total = 0;
   std::uint64_t first_seed = 1;
+  // false: interrupted (SIGINT / SIGTERM) with only `runs` done; `slung sweep --resume DIR`
+  // completes it. The scenario file and keep_runs are kept for that.
+  bool complete = true;
+  int interrupted = 0;  // the signal
+  std::string file;
+  bool keep_runs = false;
+  int resumed = 0;  // runs taken from the interrupted sweep (not run again)
 };
+
+// What `slung sweep --resume DIR` needs: the sweep as it was asked for and the runs it finished.
+struct SweepResume {
+  std::string file;
+  std::vector<std::string> overrides;
+  SweepOptions options;  // seeds, first_seed, shard, keep_runs, completed, resume = true
+};
+
+// Reads DIR/per_run.jsonl (the journal each finished run is appended to) or, when the sweep
+// ended cleanly but incomplete, DIR/sweep.json; throws MergeError naming the file when there is
+// no sweep to resume there, it is complete, or a file is malformed.
+SweepResume load_sweep_resume(const std::string& dir);
+
+// Bounds of the command line (checked in run_sweep too).
+inline constexpr int kMaxSeeds = 1000000;  // per sweep or shard; more: --shard
+inline constexpr int kMaxJobs = 256;
+inline constexpr std::uint64_t kMaxSeed = 2147483647;  // sim.seed's range
 
 // Wilson score interval for k successes in n trials (z = 1.96: 95 %).
 std::pair<double, double> wilson_interval(int k, int n, double z = 1.96);
@@ -79,7 +107,12 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
 void tally(SweepResult& r);
 
 // Runs the sweep, or its shard (throws ScenarioError on bad input and std::invalid_argument on
-// a bad shard, before any run starts); writes out_dir/sweep.json when out_dir is not empty.
+// a bad shard or out-of-range seeds, OutputPathError when out_dir is held by another process,
+// before any run starts); writes out_dir/sweep.json when out_dir is not empty, appending each
+// finished run to out_dir/per_run.jsonl as it comes (removed when the sweep completes). On
+// SIGINT / SIGTERM the workers stop, and sweep.json holds the runs done with "complete": false.
+// A worker thread that cannot be started stops the sweep the same way, then throws
+// std::runtime_error saying so.
 SweepResult run_sweep(const std::string& file, const std::vector<std::string>& overrides,
                       const SweepOptions& opt);
 
