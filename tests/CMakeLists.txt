@@ -31,6 +31,8 @@ gtest_discover_tests(slung_alloc_test DISCOVERY_TIMEOUT 60)
 add_executable(slung_contract_test test_controller_contract.cpp)
 target_link_libraries(slung_contract_test PRIVATE slung_io GTest::gtest_main slung_warnings)
 target_compile_options(slung_contract_test PRIVATE -Wno-mismatched-new-delete)
+target_compile_definitions(slung_contract_test PRIVATE
+                           SLUNG_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
 gtest_discover_tests(slung_contract_test DISCOVERY_TIMEOUT 60)
 
 # The command line end to end: every bundled scenario through check-run --newton, determinism,
@@ -71,3 +73,30 @@ add_test(NAME install_relocated
 set_tests_properties(install_relocated PROPERTIES ENVIRONMENT
                      "CMAKE=${CMAKE_COMMAND};SLUNG_PYTHON=${SLUNG_PYTHON_EXE}"
                                                   TIMEOUT 300)
+
+# The malformed-input corpus (tests/malformed/cases.txt, issue 13): every case (a small scenario
+# file or a bundled one with --set, or a bad command line) exits 2 with one clean line on stderr
+# and creates nothing; tests/malformed/run.py prints "N cases: A clean exit 2, B other".
+add_test(NAME malformed_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/malformed/run.py $<TARGET_FILE:slung>
+                 ${CMAKE_SOURCE_DIR}/scenarios ${CMAKE_BINARY_DIR}/malformed_tmp)
+set_tests_properties(malformed_inputs PROPERTIES TIMEOUT 900)
+
+# Fault injection (issue 13; tests/faults/run.sh): a full disk (a small tmpfs where one can be
+# mounted, and always the write-failure shim), SIGINT/SIGTERM during run and sweep and then
+# sweep --resume, two slungs on one folder and kill -9, a thread that cannot be created. The
+# shims (tests/faults/*.c) are LD_PRELOAD'ed into slung: C, built without the sanitizers.
+enable_language(C)
+foreach(shim write_fail thread_fail)
+  add_library(slung_fault_${shim} SHARED ${CMAKE_CURRENT_SOURCE_DIR}/faults/${shim}.c)
+  set_target_properties(slung_fault_${shim} PROPERTIES PREFIX "" OUTPUT_NAME ${shim}
+                        COMPILE_OPTIONS "" LINK_OPTIONS "")
+  target_compile_definitions(slung_fault_${shim} PRIVATE _GNU_SOURCE)
+  target_compile_options(slung_fault_${shim} PRIVATE -Wall -Wextra)
+  target_link_libraries(slung_fault_${shim} PRIVATE ${CMAKE_DL_LIBS})
+endforeach()
+add_test(NAME fault_suite
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/run.sh $<TARGET_FILE:slung>
+                 ${CMAKE_BINARY_DIR}/fault_tmp $<TARGET_FILE:slung_fault_write_fail>
+                 $<TARGET_FILE:slung_fault_thread_fail> ${SLUNG_CHECK_RUN})
+set_tests_properties(fault_suite PROPERTIES TIMEOUT 300)

@@ -1,0 +1,2 @@
+model: airship
+uav: {mass: 2.5}

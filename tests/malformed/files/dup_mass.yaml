@@ -1,0 +1,7 @@
+# A second mass: in one mapping.
+uav:
+  mass: 2.5
+  mass: 3.5
+load: {mass: 0.25, length: 4.2}
+controller:
+  trajectory: {waypoints: [{p: [1, 0, -10]}]}

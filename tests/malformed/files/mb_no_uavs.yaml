@@ -1,0 +1,4 @@
+model: multibody
+sim: {duration: 1, dt: 0.001}
+uavs: []
+load: {mass: 0.5}

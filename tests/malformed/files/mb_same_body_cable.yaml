@@ -1,0 +1,7 @@
+model: multibody
+sim: {duration: 1, dt: 0.001}
+uavs:
+  - {mass: 2.5, initial: {p: [0, 0, -10]}}
+load: {mass: 0.5, initial: {p: [0, 0, -7.5]}}
+cables:
+  - {from: uav1, to: uav1, length: 2.5}

@@ -1,0 +1,3 @@
+model: multibody
+uavs: [1, 2]
+load: {mass: 0.5}

@@ -1,0 +1,7 @@
+# A second YAML document (used to be silently dropped).
+uav: {mass: 2.5}
+load: {mass: 0.25, length: 4.2}
+controller:
+  trajectory: {waypoints: [{p: [1, 0, -10]}]}
+---
+uav: {mass: 9}
