@@ -3,6 +3,8 @@
 // and each run-time sanity bound (scenario/sanity.hpp) tripping where the physics says it must.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -163,10 +165,9 @@ TEST(InterruptedRun, EndsWithWholeRowsAndSaysWhen) {
 // Each bound trips, and where the physics says it must.
 TEST(SanityBounds, AFreeFallEndsWhenItPassesMaxFall) {
   // No thrust: the load falls first; nothing falls 100 m faster than in a vacuum.
-  const scenario::Scenario sc = load(
-      "ch3_step",
-      {"controller.type=none", "controller.open_loop_force=[0,0,0]", "uav.autopilot.mode=ideal"});
-  io::RunSession run(sc);
+  const std::vector<std::string> no_thrust = {
+      "controller.type=none", "controller.open_loop_force=[0,0,0]", "uav.autopilot.mode=ideal"};
+  io::RunSession run(load("ch3_step", no_thrust));
   io::RunOptions ro;
   ro.write_files = false;
   const io::RunResult r = run.finish(ro);
@@ -174,15 +175,25 @@ TEST(SanityBounds, AFreeFallEndsWhenItPassesMaxFall) {
   const json j = json::parse(r.summary);
   EXPECT_EQ(j.at("status"), "failed");
   EXPECT_EQ(j.at("sanity").at("bound"), "fall");
-  const double t_free = std::sqrt(2 * 100.0 / 9.81);
-  EXPECT_GE(j.at("sanity").at("time_s").get<double>(), t_free);
+  const double t_fail = j.at("sanity").at("time_s").get<double>();
+  EXPECT_GE(t_fail, std::sqrt(2 * 100.0 / 9.81));
   EXPECT_NE(r.error.find("fell"), std::string::npos) << r.error;
-  // And the same case with the checks off runs on past it.
-  io::RunSession off(load("ch3_step", {"controller.type=none", "controller.open_loop_force=[0,0,0]",
-                                       "uav.autopilot.mode=ideal", "sanity.enabled=false"}));
+  // The same fall with the checks off runs on past it; from its log, the first row where the
+  // uav or the load is more than 100 m below the lower of the two at the start.
+  std::vector<std::string> off_sets = no_thrust;
+  off_sets.push_back("sanity.enabled=false");
+  off_sets.push_back("sim.duration=10");
+  io::RunSession off(load("ch3_step", off_sets));
   const io::RunResult r2 = off.finish(ro);
   EXPECT_EQ(r2.error.find("physically absurd"), std::string::npos) << r2.error;
-  EXPECT_GT(off.t(), j.at("sanity").at("time_s").get<double>());
+  const io::Series& s = off.series();
+  const auto &t = s["t"], &zu = s["uav1.p.z"], &zl = s["load.p.z"];
+  const double z0 = std::max(zu[0], zl[0]);
+  double t_expect = -1;
+  for (std::size_t i = 0; i < t.size() && t_expect < 0; ++i)
+    if (std::max(zu[i], zl[i]) - z0 > 100.0) t_expect = t[i];
+  ASSERT_GT(t_expect, 0);
+  EXPECT_DOUBLE_EQ(t_fail, t_expect);
 }
 
 TEST(SanityBounds, GroundCollisionCommandAndTrackingTrip) {
@@ -207,9 +218,22 @@ TEST(SanityBounds, GroundCollisionCommandAndTrackingTrip) {
   EXPECT_EQ(t, 0.0);
   // Raw RTK on a 3.5 m wire diverges after 40 s: the command stays over 10 x thrust_max.
   EXPECT_EQ(bound_of("ch3_step_rtk", {"load.length=3.5", "sim.duration=60"}), "command");
-  // ch3_step tracks its step to within 0.135 m at worst (tracking_error_max_m), longer than
-  // 1 s above 0.05 m: a 0.05 m bound trips, a 0.2 m one does not.
-  EXPECT_EQ(bound_of("ch3_step", {"sanity.max_tracking_error_m=0.05"}, &t), "tracking");
-  EXPECT_GE(t, 1.0);
+  // ch3_step tracks its step to within 0.135 m at worst (tracking_error_max_m): a 0.2 m bound
+  // does not trip; a 0.05 m one trips at the first row that ends 1 s (hold_s) of rows over it,
+  // found here from the log of the plain run.
   EXPECT_EQ(bound_of("ch3_step", {"sanity.max_tracking_error_m=0.2"}), "");
+  EXPECT_EQ(bound_of("ch3_step", {"sanity.max_tracking_error_m=0.05"}, &t), "tracking");
+  io::RunSession plain(load("ch3_step"));
+  (void)plain.finish(ro);
+  const io::Series& s = plain.series();
+  double since = -1, t_expect = -1;
+  for (std::size_t i = 0; i < s.rows() && t_expect < 0; ++i) {
+    const double e =
+        std::hypot(s["uav1.p.x"][i] - s["ref.p.x"][i], s["uav1.p.y"][i] - s["ref.p.y"][i],
+                   s["uav1.p.z"][i] - s["ref.p.z"][i]);
+    since = e > 0.05 ? (since < 0 ? s["t"][i] : since) : -1;
+    if (since >= 0 && s["t"][i] - since >= 1.0) t_expect = s["t"][i];
+  }
+  ASSERT_GT(t_expect, 0);
+  EXPECT_DOUBLE_EQ(t, t_expect);
 }
