@@ -434,6 +434,41 @@ out=$("$PY" "$CHECKPY" sweep-complete "$TMP/sig_sweep_INT" 60 2>&1)
 ck "sweep --resume of a complete sweep: sweep.json untouched" "$out" [ -z "$out" ]
 row "sweep --resume of a complete sweep" "$RC" "$(left "$TMP/sig_sweep_INT")"
 
+# Nothing is run twice: a sweep cut after its first 3 of 6 runs (its journal made from a whole
+# --keep-runs sweep, so that it does not depend on timing); --resume must leave the 3 runs'
+# folders alone (each seed_000K/summary.json gets a marker line that a run written again would
+# not have) and run the other 3.
+K=$TMP/resume_once
+sl "$K.whole" -- sweep ch8_recovery --seeds 6 --jobs 2 --keep-runs --out "$K"
+"$PY" - "$K" "$(realpath "$(dirname "$SLUNG")")" << 'PYEOF'
+import json, os, shutil, sys
+d, bindir = sys.argv[1], sys.argv[2]
+j = json.load(open(os.path.join(d, "sweep.json")))
+# The scenario as a fresh sweep records it: the bundled file next to the binary.
+scen = os.path.join(bindir, "share", "slung", "scenarios", "ch8_recovery.yaml")
+head = {"sweep": {"file": scen, "overrides": [], "seeds_total": 6, "first_seed": 1,
+                  "shard": {"index": 1, "count": 1}, "keep_runs": True}}
+with open(os.path.join(d, "per_run.jsonl"), "w") as f:
+    f.write(json.dumps(head) + "\n")
+    for r in j["per_run"][:3]:
+        f.write(json.dumps(r) + "\n")
+# Runs 4-6 never happened.
+for s in (4, 5, 6):
+    shutil.rmtree(os.path.join(d, "seed_%04d" % s))
+os.remove(os.path.join(d, "sweep.json"))
+PYEOF
+for k in 1 2 3; do echo "marker" >> "$K/seed_000$k/summary.json"; done
+sl "$K.resume" -- sweep --resume "$K"
+marked=$(grep -l '^marker$' "$K"/seed_000{1,2,3}/summary.json 2> /dev/null | wc -l)
+ck "sweep --resume runs nothing twice: exit 0" "$(code_says $RC); $(show "$K.resume.err")" [ "$RC" -eq 0 ]
+ck "sweep --resume runs nothing twice: the 3 done runs' folders untouched" \
+  "$marked of 3 still carry the marker" [ "$marked" -eq 3 ]
+ck "sweep --resume runs the 3 missing runs" "left: $(left "$K")" \
+  test -f "$K/seed_0004/summary.json" -a -f "$K/seed_0005/summary.json" -a -f "$K/seed_0006/summary.json"
+got=$("$PY" -c "import json,sys; j=json.load(open(sys.argv[1])); print(j['runs'], j.get('resumed_runs'), j['complete'])" "$K/sweep.json")
+ck "sweep --resume: 6 runs, 3 resumed, complete" "got $got" [ "$got" = "6 3 True" ]
+row "sweep --resume of a sweep cut after 3 of 6 (--keep-runs)" "$RC" "$(left "$K")"
+
 # ---------------------------------------------------------------------------------------------
 echo "== 4. two slungs on one folder; kill -9"
 X=$TMP/shared_run o=$TMP/shared_run
