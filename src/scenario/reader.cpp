@@ -541,7 +541,8 @@ void walk(TreeWalk& w, const YAML::Node& n, const std::string& path, int depth) 
   } else if (n.IsMap()) {
     std::map<std::string, int> first;  // key -> its line
     for (auto it = n.begin(); it != n.end(); ++it) {
-      const YAML::Node& k = it->first;
+      // A copy: it-> returns a proxy that ends with this statement.
+      const YAML::Node k = it->first;
       const int kl = k.Mark().line + 1;
       if (!k.IsScalar() && !k.IsNull())
         tree_error(w, path, kl, "a key must be a plain name, not a list or a mapping");
