@@ -119,12 +119,20 @@ Writer::Writer(Sink sink, WriterOptions opt) : sink_(std::move(sink)), opt_(std:
     zstd_ = ZSTD_createCCtx();
     if (!zstd_) throw std::runtime_error("mcap: cannot create a zstd context");
   }
-  chunk_.reserve(opt_.chunk_size + (64 << 10));
-  emit(kMagic, sizeof kMagic);
-  Bytes h;
-  h.str(opt_.profile);
-  h.str(opt_.library);
-  emit(record(kHeader, h));
+  // A sink that fails already at the header (a full disk) throws from here, where the
+  // destructor will not run: the zstd context goes first.
+  try {
+    chunk_.reserve(opt_.chunk_size + (64 << 10));
+    emit(kMagic, sizeof kMagic);
+    Bytes h;
+    h.str(opt_.profile);
+    h.str(opt_.library);
+    emit(record(kHeader, h));
+  } catch (...) {
+    if (zstd_) ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+    zstd_ = nullptr;
+    throw;
+  }
 }
 
 Writer::~Writer() {

@@ -266,7 +266,7 @@ DEFSIG=(env)
 env "--default-signal=INT,TERM" true 2> /dev/null && DEFSIG=(env "--default-signal=INT,TERM")
 
 # ---------------------------------------------------------------------------------------------
-echo "== 1a. full disk: a small tmpfs"
+echo "== 1a. full disk: a small tmpfs (at ${SECONDS} s)"
 NS=""
 if [ "$(id -u)" -eq 0 ]; then
   if unshare --mount true 2> /dev/null; then NS="unshare --mount"; else NS="direct"; fi
@@ -282,7 +282,7 @@ else
 fi
 
 # ---------------------------------------------------------------------------------------------
-echo "== 1b. full disk: the write-failure shim"
+echo "== 1b. full disk: the write-failure shim (at ${SECONDS} s)"
 # shim_case WHAT D FILE_RE KIND VAR=VALUE... -- ARGS...: slung ARGS with the shim; then the
 # write_failure checks and a table row.
 shim_case() {
@@ -344,7 +344,7 @@ ck "sweep --resume after sweep.json failed: a whole sweep.json" "$out" [ -z "$ou
 row "shim: sweep.json failed, then sweep --resume (no shim)" "$RC" "$(left "$W/sweep1k")"
 
 # ---------------------------------------------------------------------------------------------
-echo "== 2. SIGINT / SIGTERM during run"
+echo "== 2. SIGINT / SIGTERM during run (at ${SECONDS} s)"
 for sig in INT TERM; do
   D=$TMP/sig_run_$sig o=$TMP/sig_run_$sig.cmd
   "${DEFSIG[@]}" "$SLUNG" run ch3_step --set sim.duration=3000 --out "$D" > "$o.out" 2> "$o.err" &
@@ -372,7 +372,7 @@ for sig in INT TERM; do
 done
 
 # ---------------------------------------------------------------------------------------------
-echo "== 3. SIGINT / SIGTERM during sweep, then --resume"
+echo "== 3. SIGINT / SIGTERM during sweep, then --resume (at ${SECONDS} s)"
 S2=$TMP/sweep_whole
 o=$TMP/sweep_whole.cmd
 sl "$o" -- sweep ch8_recovery --seeds 60 --jobs 2 --out "$S2"
@@ -470,7 +470,7 @@ ck "sweep --resume: 6 runs, 3 resumed, complete" "got $got" [ "$got" = "6 3 True
 row "sweep --resume of a sweep cut after 3 of 6 (--keep-runs)" "$RC" "$(left "$K")"
 
 # ---------------------------------------------------------------------------------------------
-echo "== 4. two slungs on one folder; kill -9"
+echo "== 4. two slungs on one folder; kill -9 (at ${SECONDS} s)"
 X=$TMP/shared_run o=$TMP/shared_run
 "$SLUNG" run ch3_step --set sim.duration=1500 --set log.rate_hz=20 --out "$X" > "$o.1.out" 2> "$o.1.err" &
 P=$!
@@ -556,7 +556,7 @@ check_run "the next run on a killed run's folder" "$K"
 row "next run on the killed run's folder" "$RC" "$(left "$K")"
 
 # ---------------------------------------------------------------------------------------------
-echo "== 5. thread-creation failure"
+echo "== 5. thread-creation failure (at ${SECONDS} s)"
 T=$TMP/threads o=$TMP/threads flog=$TMP/thread.log
 for allowed in 1 0; do
   rm -rf "$T" "$flog"
