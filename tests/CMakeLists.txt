@@ -99,4 +99,10 @@ add_test(NAME fault_suite
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/run.sh $<TARGET_FILE:slung>
                  ${CMAKE_BINARY_DIR}/fault_tmp $<TARGET_FILE:slung_fault_write_fail>
                  $<TARGET_FILE:slung_fault_thread_fail> ${SLUNG_CHECK_RUN})
-set_tests_properties(fault_suite PROPERTIES TIMEOUT 300)
+# Under the sanitizers slung is about ten times slower: smaller sweeps there.
+if(SLUNG_SANITIZE)
+  set_tests_properties(fault_suite PROPERTIES TIMEOUT 900 ENVIRONMENT
+                       "SLUNG_FAULT_SEEDS=16;SLUNG_FAULT_SUB_SEEDS=8")
+else()
+  set_tests_properties(fault_suite PROPERTIES TIMEOUT 300)
+endif()

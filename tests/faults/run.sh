@@ -372,14 +372,18 @@ for sig in INT TERM; do
 done
 
 # ---------------------------------------------------------------------------------------------
+# Sweep sizes (ch8_recovery, about 0.1 s a seed in Release, ten times that under the
+# sanitizers: the ASan build passes smaller ones).
+NS=${SLUNG_FAULT_SEEDS:-60}
+NSUB=${SLUNG_FAULT_SUB_SEEDS:-20}
 echo "== 3. SIGINT / SIGTERM during sweep, then --resume (at ${SECONDS} s)"
 S2=$TMP/sweep_whole
 o=$TMP/sweep_whole.cmd
-sl "$o" -- sweep ch8_recovery --seeds 60 --jobs 2 --out "$S2"
-ck "uninterrupted sweep --seeds 60: exit 0" "$(code_says $RC); stderr: $(show "$o.err")" [ "$RC" -eq 0 ]
+sl "$o" -- sweep ch8_recovery --seeds $NS --jobs 2 --out "$S2"
+ck "uninterrupted sweep --seeds $NS: exit 0" "$(code_says $RC); stderr: $(show "$o.err")" [ "$RC" -eq 0 ]
 for sig in INT TERM; do
   S=$TMP/sig_sweep_$sig o=$TMP/sig_sweep_$sig.cmd
-  "${DEFSIG[@]}" "$SLUNG" sweep ch8_recovery --seeds 60 --jobs 2 --out "$S" > "$o.out" 2> "$o.err" &
+  "${DEFSIG[@]}" "$SLUNG" sweep ch8_recovery --seeds $NS --jobs 2 --out "$S" > "$o.out" 2> "$o.err" &
   P=$!
   sleep 2
   alive=1
@@ -389,16 +393,16 @@ for sig in INT TERM; do
   RC=$?
   want=130
   [ $sig = TERM ] && want=143
-  what="sweep --seeds 60, SIG$sig after 2 s"
+  what="sweep --seeds $NS, SIG$sig after 2 s"
   ck "$what: still running when signalled" "it had ended (exit $RC)" [ $alive -eq 1 ]
   ck "$what: exit $want" "$(code_says $RC); stderr: $(show "$o.err")" [ "$RC" -eq $want ]
-  out=$("$PY" "$CHECKPY" sweep-interrupted "$S" 60 SIG$sig 2>&1)
+  out=$("$PY" "$CHECKPY" sweep-interrupted "$S" $NS SIG$sig 2>&1)
   runs=$(echo "$out" | sed -n 's/^runs=//p')
   ck "$what: sweep.json incomplete (complete false, runs, missing_runs, signal), journal there" \
     "$(echo "$out" | grep -v '^runs=' | tr '\n' '|')" [ -z "$(echo "$out" | grep -v '^runs=')" ]
   t=$(tmps "$S")
   ck "$what: no temporaries left" "left: $t" [ -z "$t" ]
-  row "SIG$sig during sweep (${runs:-?} of 60 runs done)" "$RC" "$(left "$S")"
+  row "SIG$sig during sweep (${runs:-?} of $NS runs done)" "$RC" "$(left "$S")"
   if [ $sig = INT ]; then
     # merge refuses an incomplete shard; --resume takes no FILE and no --seeds.
     sl "$o.merge" -- merge "$S" --out "$TMP/merged_incomplete"
@@ -413,14 +417,14 @@ for sig in INT TERM; do
     sl "$o.seeds" -- sweep --resume "$S" --seeds 5
     ck "sweep --resume DIR --seeds 5: exit 2" "$(code_says $RC); stderr: $(show "$o.seeds.err")" [ "$RC" -eq 2 ]
     ck "sweep --resume DIR --seeds 5: one line" "$(show "$o.seeds.err")" [ "$(lines "$o.seeds.err")" -eq 1 ]
-    out=$("$PY" "$CHECKPY" sweep-interrupted "$S" 60 SIG$sig 2>&1)
+    out=$("$PY" "$CHECKPY" sweep-interrupted "$S" $NS SIG$sig 2>&1)
     ck "the refused --resume and merge left the interrupted sweep as it was" "$(echo "$out" | tr '\n' '|')" \
       [ -z "$(echo "$out" | grep -v '^runs=')" -a "$(echo "$out" | sed -n 's/^runs=//p')" = "$runs" ]
   fi
   sl "$o.resume" -- sweep --resume "$S"
   ck "sweep --resume after SIG$sig: exit 0" "$(code_says $RC); stderr: $(show "$o.resume.err")" [ "$RC" -eq 0 ]
-  out=$("$PY" "$CHECKPY" sweep-complete "$S" 60 "${runs:-0}" 2>&1)
-  ck "sweep --resume after SIG$sig: complete, 60 runs, resumed_runs = $runs, no journal" "$out" [ -z "$out" ]
+  out=$("$PY" "$CHECKPY" sweep-complete "$S" $NS "${runs:-0}" 2>&1)
+  ck "sweep --resume after SIG$sig: complete, $NS runs, resumed_runs = $runs, no journal" "$out" [ -z "$out" ]
   out=$("$PY" "$CHECKPY" same-per-run "$S" "$S2" 2>&1)
   ck "sweep --resume after SIG$sig: per_run = the uninterrupted sweep's (but wall_time_s)" "$out" [ -z "$out" ]
   t=$(tmps "$S")
@@ -430,7 +434,7 @@ done
 sl "$TMP/resume_complete" -- sweep --resume "$TMP/sig_sweep_INT"
 ck "sweep --resume of a complete sweep: exit 2" "$(code_says $RC); stderr: $(show "$TMP/resume_complete.err")" [ "$RC" -eq 2 ]
 ck "sweep --resume of a complete sweep: one line" "$(show "$TMP/resume_complete.err")" [ "$(lines "$TMP/resume_complete.err")" -eq 1 ]
-out=$("$PY" "$CHECKPY" sweep-complete "$TMP/sig_sweep_INT" 60 2>&1)
+out=$("$PY" "$CHECKPY" sweep-complete "$TMP/sig_sweep_INT" $NS 2>&1)
 ck "sweep --resume of a complete sweep: sweep.json untouched" "$out" [ -z "$out" ]
 row "sweep --resume of a complete sweep" "$RC" "$(left "$TMP/sig_sweep_INT")"
 
@@ -501,12 +505,12 @@ check_run "a third run on the folder" "$X"
 row "third run on the folder, after the first ended" "$RC" "$(left "$X")"
 
 Y=$TMP/shared_sweep o=$TMP/shared_sweep
-"$SLUNG" sweep ch8_recovery --seeds 20 --jobs 1 --out "$Y" > "$o.1.out" 2> "$o.1.err" &
+"$SLUNG" sweep ch8_recovery --seeds $NSUB --jobs 1 --out "$Y" > "$o.1.out" 2> "$o.1.err" &
 P=$!
 sleep 0.3
 alive=1
 kill -0 $P 2> /dev/null || alive=0
-sl "$o.2" -- sweep ch8_recovery --seeds 20 --jobs 1 --out "$Y"
+sl "$o.2" -- sweep ch8_recovery --seeds $NSUB --jobs 1 --out "$Y"
 RC2=$RC
 sl "$o.r" -- run ch3_step --out "$Y"
 RCR=$RC
@@ -520,11 +524,11 @@ ck "two sweeps on one folder: the second says who holds it" \
 ck "a run on a sweep's folder in use: exit 2 naming the pid" "$(code_says $RCR); stderr: $(show "$o.r.err")" \
   [ "$RCR" -eq 2 -a "$(cat "$o.r.err")" = "slung: $Y: in use by another slung (pid $P)" ]
 ck "two sweeps on one folder: the first exits 0" "$(code_says $RC); stderr: $(show "$o.1.err")" [ "$RC" -eq 0 ]
-out=$("$PY" "$CHECKPY" sweep-complete "$Y" 20 2>&1)
-ck "two sweeps on one folder: the first's sweep.json whole (20 runs)" "$out" [ -z "$out" ]
+out=$("$PY" "$CHECKPY" sweep-complete "$Y" $NSUB 2>&1)
+ck "two sweeps on one folder: the first's sweep.json whole ($NSUB runs)" "$out" [ -z "$out" ]
 if [ -f "$S2/sweep.json" ]; then
-  out=$("$PY" "$CHECKPY" same-per-run "$Y" "$S2" 20 2>&1)
-  ck "two sweeps on one folder: the first's per_run = seeds 1-20 of the 60-seed sweep" "$out" [ -z "$out" ]
+  out=$("$PY" "$CHECKPY" same-per-run "$Y" "$S2" $NSUB 2>&1)
+  ck "two sweeps on one folder: the first's per_run = seeds 1-$NSUB of the $NS-seed sweep" "$out" [ -z "$out" ]
 fi
 row "second sweep on a folder in use" "$RC2" "$(left "$Y") (the first's, exit $RC)"
 sl "$o.3" -- sweep ch8_recovery --seeds 2 --jobs 1 --out "$Y"
@@ -560,9 +564,9 @@ echo "== 5. thread-creation failure (at ${SECONDS} s)"
 T=$TMP/threads o=$TMP/threads flog=$TMP/thread.log
 for allowed in 1 0; do
   rm -rf "$T" "$flog"
-  what="sweep --seeds 20 --jobs 4, $allowed thread(s) allowed"
+  what="sweep --seeds $NSUB --jobs 4, $allowed thread(s) allowed"
   sl "$o" LD_PRELOAD="$TSHIM" "$ASAN" FAIL_THREADS_AFTER=$allowed FAIL_LOG="$flog" -- \
-    sweep ch8_recovery --seeds 20 --jobs 4 --out "$T"
+    sweep ch8_recovery --seeds $NSUB --jobs 4 --out "$T"
   injected "$what" "$flog"
   ck "$what: exit 1" "$(code_says $RC); stderr: $(show "$o.err")" [ "$RC" -eq 1 ]
   ck "$what: one line on stderr" "$(lines "$o.err") lines: $(show "$o.err")" [ "$(lines "$o.err")" -eq 1 ]
@@ -571,18 +575,18 @@ for allowed in 1 0; do
   ck "$what: no 'wrote' on stdout" "$(show "$o.out")" bash -c "! grep -q wrote '$o.out'"
   t=$(tmps "$T")
   ck "$what: no temporaries left" "left: $t" [ -z "$t" ]
-  out=$("$PY" "$CHECKPY" sweep-incomplete "$T" 20 2>&1)
+  out=$("$PY" "$CHECKPY" sweep-incomplete "$T" $NSUB 2>&1)
   runs=$(echo "$out" | sed -n 's/^runs=//p')
   ck "$what: sweep.json with complete false" "$(echo "$out" | grep -v '^runs=' | tr '\n' '|')" [ -z "$(echo "$out" | grep -v '^runs=')" ]
-  row "pthread_create fails after $allowed: sweep --jobs 4 (${runs:-?} of 20 runs done)" "$RC" "$(left "$T")"
+  row "pthread_create fails after $allowed: sweep --jobs 4 (${runs:-?} of $NSUB runs done)" "$RC" "$(left "$T")"
   if [ "$allowed" -eq 1 ]; then
     sl "$o.resume" -- sweep --resume "$T" --jobs 1
     ck "sweep --resume --jobs 1 after the thread failure: exit 0" "$(code_says $RC); stderr: $(show "$o.resume.err")" [ "$RC" -eq 0 ]
-    out=$("$PY" "$CHECKPY" sweep-complete "$T" 20 "${runs:-0}" 2>&1)
-    ck "sweep --resume --jobs 1 after the thread failure: complete, 20 runs" "$out" [ -z "$out" ]
+    out=$("$PY" "$CHECKPY" sweep-complete "$T" $NSUB "${runs:-0}" 2>&1)
+    ck "sweep --resume --jobs 1 after the thread failure: complete, $NSUB runs" "$out" [ -z "$out" ]
     if [ -f "$S2/sweep.json" ]; then
-      out=$("$PY" "$CHECKPY" same-per-run "$T" "$S2" 20 2>&1)
-      ck "sweep --resume after the thread failure: per_run = seeds 1-20 of the 60-seed sweep" "$out" [ -z "$out" ]
+      out=$("$PY" "$CHECKPY" same-per-run "$T" "$S2" $NSUB 2>&1)
+      ck "sweep --resume after the thread failure: per_run = seeds 1-$NSUB of the $NS-seed sweep" "$out" [ -z "$out" ]
     fi
     row "sweep --resume --jobs 1 (no shim)" "$RC" "$(left "$T")"
   fi
