@@ -63,13 +63,7 @@ struct Margins {
 };
 
 Margins margins(const scenario::Scenario& sc, const io::Series& s) {
-  std::vector<double> thrust;
-  if (sc.family == "recovery")
-    for (const auto& u : sc.recovery.uavs) thrust.push_back(u.params.thrust_max);
-  else if (sc.family == "multibody")
-    for (const auto& u : sc.multibody.uavs) thrust.push_back(u.params.thrust_max);
-  else
-    thrust.push_back(sc.single_lift.uav.thrust_max);
+  const std::vector<double> thrust = scenario::thrust_max(sc);
   const auto& t = s["t"];
   const std::size_t n = t.size(), nu = thrust.size();
   const auto col = [&](const std::string& c) { return &s[c]; };

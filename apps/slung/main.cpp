@@ -110,9 +110,9 @@ int cmd_sweep(const std::string& file, const std::vector<std::string>& sets,
   }
   const auto res = slung::io::run_sweep(path, sets, opt);
   if (!res.complete) {
-    const int expected =
-        slung::io::shard_range(res.seeds_total, res.shard_index, res.shard_count).second -
-        slung::io::shard_range(res.seeds_total, res.shard_index, res.shard_count).first;
+    const auto [first, last] =
+        slung::io::shard_range(res.seeds_total, res.shard_index, res.shard_count);
+    const int expected = last - first;
     fmt::print(stderr,
                "slung: sweep interrupted by {}: {} of {} runs done, in {}/sweep.json "
                "(\"complete\": false); finish it with: slung sweep --resume {}\n",

@@ -93,6 +93,18 @@ class Progress {
 
 namespace {
 
+// One log.csv row into b: n values, each in the shortest form that reads back to the same
+// double, comma-separated, then a newline.
+template <class Get>
+void csv_row(fmt::memory_buffer& b, std::size_t n, Get value) {
+  b.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) b.push_back(',');
+    fmt::format_to(std::back_inserter(b), "{}", value(i));
+  }
+  b.push_back('\n');
+}
+
 // Events the driver reads off the state between steps.
 struct EventLog {
   nlohmann::json list = nlohmann::json::array();
@@ -224,14 +236,8 @@ struct RunSession::Impl {
   int interrupted = 0;  // the signal that stopped the run
   std::unique_ptr<SanityMonitor> sanity;
 
-  // log.csv's row: each value in the shortest form that reads back to the same double.
   void write_line(const double* v, std::size_t n) {
-    line.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i) line.push_back(',');
-      fmt::format_to(std::back_inserter(line), "{}", v[i]);
-    }
-    line.push_back('\n');
+    csv_row(line, n, [&](std::size_t i) { return v[i]; });
     log->write(line.data(), line.size());
   }
 
@@ -440,12 +446,7 @@ std::unique_ptr<AtomicFile> write_log(const fs::path& p, const Series& series) {
   fmt::memory_buffer line;
   const std::size_t rows = series.rows();
   for (std::size_t r = 0; r < rows; ++r) {
-    line.clear();
-    for (std::size_t i = 0; i < series.cols.size(); ++i) {
-      if (i) line.push_back(',');
-      fmt::format_to(std::back_inserter(line), "{}", series.cols[i][r]);
-    }
-    line.push_back('\n');
+    csv_row(line, series.cols.size(), [&](std::size_t i) { return series.cols[i][r]; });
     f->write(line.data(), line.size());
   }
   return f;

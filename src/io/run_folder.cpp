@@ -100,10 +100,9 @@ int RunFolderLock::clear(const std::vector<std::string>& outputs) {
   const auto is_ours = [&](const std::string& f) {
     for (const std::string& o : outputs)
       if (f == o) return true;
-    for (const std::string& o : run_outputs())
-      if (f == o + ".tmp" || f.rfind(o + ".tmp.", 0) == 0) return true;
-    for (const std::string& o : sweep_outputs())
-      if (f == o + ".tmp" || f.rfind(o + ".tmp.", 0) == 0) return true;
+    for (const auto* names : {&run_outputs(), &sweep_outputs()})
+      for (const std::string& o : *names)
+        if (f == o + ".tmp" || f.rfind(o + ".tmp.", 0) == 0) return true;
     return false;
   };
   for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {

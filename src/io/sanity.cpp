@@ -23,14 +23,7 @@ double norm3(const double* v) {
 SanityMonitor::SanityMonitor(const scenario::Scenario& s, const std::vector<std::string>& cols)
     : p_(s.sanity) {
   t_col_ = column(cols, "t");
-  // Each multirotor's thrust limit, from the family's model.
-  std::vector<double> thrust;
-  if (s.family == "recovery")
-    for (const auto& u : s.recovery.uavs) thrust.push_back(u.params.thrust_max);
-  else if (s.family == "multibody")
-    for (const auto& u : s.multibody.uavs) thrust.push_back(u.params.thrust_max);
-  else
-    thrust.push_back(s.single_lift.uav.thrust_max);
+  const std::vector<double> thrust = scenario::thrust_max(s);
   single_lift_ = s.family != "recovery" && s.family != "multibody";
   for (std::size_t k = 0; k < thrust.size(); ++k) {
     Vehicle v;

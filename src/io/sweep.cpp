@@ -443,11 +443,8 @@ json sweep_json_object(const SweepResult& r) {
   j["complete"] = r.complete;
   if (r.resumed > 0) j["resumed_runs"] = r.resumed;
   if (!r.complete) {
-    j["missing_runs"] =
-        (r.seeds_total > 0 ? shard_range(r.seeds_total, r.shard_index, r.shard_count).second -
-                                 shard_range(r.seeds_total, r.shard_index, r.shard_count).first
-                           : 0) -
-        static_cast<int>(r.runs.size());
+    const auto [first, last] = shard_range(r.seeds_total, r.shard_index, r.shard_count);
+    j["missing_runs"] = last - first - static_cast<int>(r.runs.size());
     if (r.interrupted) j["signal"] = signal_name(r.interrupted);
     j["resume"] = {{"file", r.file},
                    {"overrides", r.overrides},

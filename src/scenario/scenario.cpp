@@ -470,4 +470,15 @@ int vehicle_count(const Scenario& s) {
   return 1;
 }
 
+std::vector<double> thrust_max(const Scenario& s) {
+  std::vector<double> t;
+  if (s.family == "recovery")
+    for (const auto& u : s.recovery.uavs) t.push_back(u.params.thrust_max);
+  else if (s.family == "multibody")
+    for (const auto& u : s.multibody.uavs) t.push_back(u.params.thrust_max);
+  else
+    t.push_back(s.single_lift.uav.thrust_max);
+  return t;
+}
+
 }  // namespace slung::scenario

@@ -43,5 +43,7 @@ Scenario with_seed(const Scenario& s, std::uint64_t seed);
 // The family's simulated duration (s) and number of vehicles.
 double duration(const Scenario& s);
 int vehicle_count(const Scenario& s);
+// Each multirotor's thrust limit (N), vehicle k at [k].
+std::vector<double> thrust_max(const Scenario& s);
 
 }  // namespace slung::scenario
