@@ -294,3 +294,147 @@ TEST(PassivityLyapunov, Design2LyapunovNonIncreasing) {
     EXPECT_LT(prev, 1e-2 * V0);
   }
 }
+
+// The library's own update of the adaptive states, not just its force: one call with dt > 0 must
+// advance delta by (7.10), delta+ = delta + dt k_delta (v - v^d), and theta_hat by (7.51) with
+// Y = I, theta_hat+ = theta_hat + dt Lambda xi, xi = v - v(t) - Gamma u (7.30), the force using
+// the states from before the step. The expected values are computed here from the thesis' laws.
+TEST(PassivityUpdate, OneStepAdvancesTheAdaptiveStatesByTheirLaws) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto rand3 = [&] { return Vector3d(u(rng), u(rng), u(rng)); };
+  for (int design = 1; design <= 2; ++design)
+    for (int trial = 0; trial < 8; ++trial) {
+      Loop lp = random_loop(rng, design, trial % 2 == 1);
+      const int n = lp.n;
+      std::vector<Vector3d> z, zd;
+      for (std::size_t k = 0; k < lp.z_d.size(); ++k) {
+        z.push_back(lp.z_d[k] + rand3());
+        zd.push_back(rand3());
+      }
+      MissionState ms;
+      ms.v = rand3();
+      ms.v_dot = rand3();
+      const double dt = 0.01 + 0.05 * std::abs(u(rng));
+      for (int i = 0; i < n; ++i) {
+        PassivityVehicleState s;
+        s.delta = s.theta_hat = rand3();
+        PassivityInput in;
+        in.v = rand3();
+        in.mass = lp.m[i];
+        in.z = &z;
+        in.z_dot = &zd;
+        PassivityVehicleState s0 = s;
+        const Vector3d tau0 = passivity_update(lp.p, i, s0, in, lp.z_d, ms, 0.0);
+        const Vector3d tau = passivity_update(lp.p, i, s, in, lp.z_d, ms, dt);
+        EXPECT_EQ(tau, tau0) << "the force uses the states before the step";
+        Vector3d ui, udot;
+        formation_input(lp.p, i, z, zd, lp.z_d, ui, udot);
+        if (design == 1) {
+          const Vector3d want = s0.delta + dt * lp.p.k_delta * (in.v - ms.v);  // (7.10)
+          EXPECT_LT((s.delta - want).norm(), 1e-12) << "design 1 trial " << trial;
+        } else {
+          const Vector3d xi = in.v - ms.v - lp.p.Gamma.cwiseProduct(ui);           // (7.30)
+          const Vector3d want = s0.theta_hat + dt * lp.p.Lambda.cwiseProduct(xi);  // (7.51)
+          EXPECT_LT((s.theta_hat - want).norm(), 1e-12) << "design 2 trial " << trial;
+          EXPECT_LT((s.xi - xi).norm(), 1e-12);
+        }
+      }
+    }
+}
+
+// The sampled loop as the simulator runs it (the library's passivity_update with dt: force held
+// over the step, delta / theta_hat advanced by the library) converges to the continuous closed
+// loop of the Lyapunov tests (the thesis' laws integrated here) at first order in the step: the
+// difference after 4 s halves when the step halves. A wrong gain in the library's update leaves
+// a difference that does not shrink.
+TEST(PassivityUpdate, SampledLoopConvergesToTheContinuousLawAtFirstOrder) {
+  for (int design = 1; design <= 2; ++design) {
+    std::mt19937 rng(design == 1 ? 31 : 32);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Loop lp = random_loop(rng, design, false);
+    const int n = lp.n;
+    lp.with_load = design == 1;
+    lp.mL = 1.5;
+    lp.gamma = 80;
+    lp.L = 2.0;
+    if (design == 2)
+      for (int i = 0; i < n; ++i) lp.theta.push_back(Vector3d(3 * u(rng), 3 * u(rng), 5 * u(rng)));
+    const int nx = 9 * n + (lp.with_load ? 6 : 0);
+    Loop::X x0 = Loop::X::Zero(nx);
+    for (int i = 0; i < n; ++i) {
+      x0.segment<3>(9 * i) = lp.p.x_d[i] + 0.5 * Vector3d(u(rng), u(rng), u(rng));
+      x0.segment<3>(9 * i + 3) = 0.3 * Vector3d(u(rng), u(rng), u(rng));
+    }
+    if (lp.with_load) x0.segment<3>(9 * n) = Vector3d(0, 0, 2.3);
+    const double T = 4.0;
+    // The continuous loop, finely integrated.
+    Loop::X xc = x0;
+    {
+      RkBuffers<Loop::X> buf;
+      buf.resize(nx);
+      const auto f = [&](double t, const Loop::X& y, Loop::X& dy) { lp.f(t, y, dy); };
+      const double h = 1e-4;
+      for (int k = 0; k < static_cast<int>(std::lround(T / h)); ++k) rk4_step(f, k * h, xc, h, buf);
+    }
+    // The sampled loop with step h: the plant of Loop::f with each force held, the states the
+    // library's.
+    const auto sampled = [&](double h) {
+      Loop::X x = x0;
+      std::vector<PassivityVehicleState> s(static_cast<std::size_t>(n));
+      std::vector<Vector3d> tau(static_cast<std::size_t>(n));
+      RkBuffers<Loop::X> buf;
+      buf.resize(nx);
+      const auto plant = [&](double, const Loop::X& y, Loop::X& dy) {
+        dy.setZero(nx);
+        Vector3d load_force = Vector3d::Zero();
+        for (int i = 0; i < n; ++i) {
+          Vector3d ext = lp.theta.empty() ? Vector3d::Zero() : lp.theta[i];
+          if (lp.with_load) {
+            ext -= lp.cable(y, i);
+            load_force += lp.cable(y, i);
+          }
+          dy.segment<3>(9 * i) = y.segment<3>(9 * i + 3);
+          dy.segment<3>(9 * i + 3) =
+              (lp.m[i] * Vector3d(0, 0, lp.p.g) + tau[static_cast<std::size_t>(i)] + ext) / lp.m[i];
+        }
+        if (lp.with_load) {
+          dy.segment<3>(9 * n) = y.segment<3>(9 * n + 3);
+          dy.segment<3>(9 * n + 3) = Vector3d(0, 0, lp.p.g) + load_force / lp.mL;
+        }
+      };
+      std::vector<Vector3d> z, zd;
+      const int steps = static_cast<int>(std::lround(T / h));
+      for (int k = 0; k < steps; ++k) {
+        const double t = k * h;
+        lp.links(x, z, zd);
+        for (int i = 0; i < n; ++i) {
+          const auto iu = static_cast<std::size_t>(i);
+          PassivityInput in;
+          in.v = x.segment<3>(9 * i + 3);
+          in.mass = lp.m[i];
+          in.z = &z;
+          in.z_dot = &zd;
+          tau[iu] = passivity_update(lp.p, i, s[iu], in, lp.z_d, lp.mission(t), h);
+        }
+        rk4_step(plant, t, x, h, buf);
+        for (int i = 0; i < n; ++i) {
+          const auto iu = static_cast<std::size_t>(i);
+          x.segment<3>(9 * i + 6) = design == 1 ? s[iu].delta : s[iu].theta_hat;
+        }
+      }
+      return (x - xc).cwiseAbs().maxCoeff();
+    };
+    const double e1 = sampled(4e-3), e2 = sampled(2e-3), e3 = sampled(1e-3);
+    std::printf(
+        "[measured] Design %d sampled loop against the continuous one after %.0f s: %.3e, %.3e, "
+        "%.3e at steps 4, 2, 1 ms (ratios %.2f, %.2f)\n",
+        design, T, e1, e2, e3, e2 / e1, e3 / e2);
+    // First order: each halving of the step halves the difference (0.5, with room for the
+    // higher-order terms).
+    EXPECT_GT(e2 / e1, 0.35) << "design " << design;
+    EXPECT_LT(e2 / e1, 0.65) << "design " << design;
+    EXPECT_GT(e3 / e2, 0.35) << "design " << design;
+    EXPECT_LT(e3 / e2, 0.65) << "design " << design;
+  }
+}
