@@ -128,21 +128,27 @@ TEST(Ch8Runs, GustMissThenCatchOnTheNextPass) {
 // Section 8.4.6's failsafes, each fault scenario aborting for its own reason. The thesis'
 // thresholds are written here as numbers (not read from the configuration, so a changed default
 // fails): the pilot's switch and the battery bound act at once, the weight check after 1.5 kg
-// held for 0.5 s, the link after 0.5 s of silence, RTK after 1 s without a fix. The latency from
-// the fault to the abort is at least the threshold and at most the threshold plus the sensing
-// delay of the condition and one control period.
+// held for 0.5 s, the link after 0.5 s of silence on any one link, RTK after 1 s without a fix.
+// The latency from the fault to the abort is at least the threshold and at most the threshold
+// plus the sensing delay of the condition and one control period. A link's silence starts at its
+// last message before the fault, up to one of its sender's periods earlier: the fixed-wing's RTK
+// broadcast (ch8_fault_link cuts it too), the other multirotor's state (ch8_fault_link_pair,
+// only the uav1-uav2 link: the fixed-wing is still heard, and before per-link timers this fault
+// went undetected).
 TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
   constexpr double kWeightLimitKg = 1.5, kWeightTime = 0.5, kLinkTimeout = 0.5, kRtkTimeout = 1.0;
   struct Case {
     const char* name;
     AbortReason reason;
     double threshold;  // s
+    bool fw_link_cut;  // the fixed-wing's link is cut too
   };
-  for (const Case c : {Case{"ch8_fault_pilot", AbortReason::kPilot, 0.0},
-                       Case{"ch8_fault_battery", AbortReason::kBattery, 0.0},
-                       Case{"ch8_fault_overweight", AbortReason::kOverweight, kWeightTime},
-                       Case{"ch8_fault_link", AbortReason::kLink, kLinkTimeout},
-                       Case{"ch8_fault_rtk", AbortReason::kRtk, kRtkTimeout}}) {
+  for (const Case c : {Case{"ch8_fault_pilot", AbortReason::kPilot, 0.0, false},
+                       Case{"ch8_fault_battery", AbortReason::kBattery, 0.0, false},
+                       Case{"ch8_fault_overweight", AbortReason::kOverweight, kWeightTime, false},
+                       Case{"ch8_fault_link", AbortReason::kLink, kLinkTimeout, true},
+                       Case{"ch8_fault_link_pair", AbortReason::kLink, kLinkTimeout, false},
+                       Case{"ch8_fault_rtk", AbortReason::kRtk, kRtkTimeout, false}}) {
     const Ran r = run(c.name);
     const RecoverySimModel& m = r.sc.recovery;
     const FailsafeParams& fsp = dynamic_cast<const NetRecoverySpec&>(*m.controller).params.failsafe;
@@ -158,8 +164,11 @@ TEST(Ch8Runs, EachFaultAbortsWithItsReasonInTimeAndTheMultirotorsSeparate) {
     if (c.reason == AbortReason::kOverweight) delay += m.rates.sensor_period;
     if (c.reason == AbortReason::kLink) delay += m.network.links[0].latency;
     if (c.reason == AbortReason::kRtk) delay += m.uav_gnss[0].latency + m.uav_gnss[0].period;
+    double early = 0.0;  // s, how long before the fault a link's silence may start
+    if (c.reason == AbortReason::kLink)
+      early = (c.fw_link_cut ? m.fw_rtk_gnss.period : dtc) - m.network.links[0].latency;
     const double lat = r.metric("abort_latency_s");
-    EXPECT_GE(lat, c.threshold - 1e-9) << c.name;
+    EXPECT_GE(lat, c.threshold - early - 1e-9) << c.name;
     EXPECT_LE(lat, c.threshold + delay + 1e-9) << c.name;
     EXPECT_EQ(r.metric("caught_count"), 0) << c.name;
     EXPECT_EQ(r.metric("catch_after_abort_count"), 0) << c.name;

@@ -47,13 +47,18 @@ Setpoint NetRecoveryController::initial_setpoint() const {
 
 void NetRecoveryController::receive(const Message& msg) {
   if (msg.type == MessageType::kState) {
-    // Radio: any message resets the link timer; the coordinator keeps the fixed-wing's RTK
-    // state, each vehicle the other multirotor's.
+    // Radio: each link has its own timer (Section 8.4.6: loss of communication "between any
+    // of the vehicles"); the coordinator keeps the fixed-wing's RTK state, each vehicle the
+    // other multirotor's.
     last_rx_ = std::max(last_rx_, msg.t_arrive);
-    if (msg.from == p_.fw_node && coordinating()) {
-      fw_msg_ = msg;
-      fw_valid_ = true;
-    } else if (msg.from != p_.fw_node && msg.from != context().node) {
+    if (msg.from == p_.fw_node) {
+      last_rx_fw_ = std::max(last_rx_fw_, msg.t_arrive);
+      if (coordinating()) {
+        fw_msg_ = msg;
+        fw_valid_ = true;
+      }
+    } else if (msg.from != context().node) {
+      last_rx_nb_ = std::max(last_rx_nb_, msg.t_arrive);
       nb_msg_ = msg;
       nb_valid_ = true;
     }
@@ -75,13 +80,20 @@ void NetRecoveryController::receive(const Message& msg) {
   }
 }
 
+double NetRecoveryController::link_rx(const VehicleMeasurement& me) const {
+  // The stalest of the links that should be carrying messages: the other multirotor's always,
+  // the fixed-wing's until the catch (caught, it is no longer part of the recovery and its
+  // broadcast stops).
+  return me.catches > 0 ? last_rx_nb_ : std::min(last_rx_nb_, last_rx_fw_);
+}
+
 VehicleHealth NetRecoveryController::health(const VehicleMeasurement& me) const {
   VehicleHealth h;
   h.pilot_abort = me.pilot_abort;
   h.battery_fraction = me.battery_soc;
   h.battery_voltage = me.battery_v;
   h.load = me.cable_force.norm() / context().g;
-  h.last_link_rx = last_rx_;
+  h.last_link_rx = link_rx(me);
   h.rtk_fix = !me.gnss_valid || me.fix != GnssFix::kLost;
   return h;
 }
@@ -208,6 +220,9 @@ void NetRecoveryController::signal_names(std::vector<std::string>& c) const {
     for (const char* x : {".x", ".y", ".z"}) c.push_back(u + s + x);
   c.push_back(u + "rtk_fix");
   c.push_back(u + "link_age");
+  // Per link: the age of the last message from the fixed-wing and from the other multirotor.
+  c.push_back(u + "link_age.fw");
+  c.push_back(u + "link_age.uav" + std::to_string(context().index == 0 ? 2 : 1));
   if (!coordinating()) return;
   for (const char* s : {"ref.p", "ref.v", "ref.a"})
     for (const char* x : {".x", ".y", ".z"}) c.push_back(std::string(s) + x);
@@ -223,6 +238,8 @@ void NetRecoveryController::signals(const VehicleMeasurement& now, double t, dou
   w.put(p_est_);
   w.put(now.gnss_valid && now.fix == GnssFix::kLost ? 0.0 : 1.0);
   w.put(t - last_rx_);
+  w.put(t - last_rx_fw_);
+  w.put(t - last_rx_nb_);
   if (!coordinating()) return;
   w.put(runway_to_ned(p_.runway, Vec3(c_.x_ref, c_.gen.x.x(), c_.gen.x.y())));
   w.put(c_.mission.v);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 #include "slung/scenario/common.hpp"
 
@@ -324,16 +325,32 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
               : type == "link"       ? RecoveryFaultKind::kLink
                                      : RecoveryFaultKind::kRtk;
     rf.t = fl.number("t", 0.0, non_negative());
-    rf.vehicle = static_cast<int>(fl.integer("vehicle", 1, 0, 2)) - 1;
+    if (rf.kind == RecoveryFaultKind::kLink && fl.has("pair")) {
+      // One pair's two links (radio nodes: the fixed-wing 0, uav1 1, uav2 2).
+      if (fl.has("vehicle")) fl.fail("vehicle", "give either vehicle or pair, not both");
+      const std::string pr =
+          fl.choice("pair", "uav1-uav2",
+                    {"uav1-uav2", "uav2-uav1", "uav1-fw", "fw-uav1", "uav2-fw", "fw-uav2"});
+      const auto node = [](std::string_view n) { return n == "fw" ? 0 : n == "uav1" ? 1 : 2; };
+      const std::size_t dash = pr.find('-');
+      rf.pair = {node(std::string_view(pr).substr(0, dash)),
+                 node(std::string_view(pr).substr(dash + 1))};
+      rf.vehicle = -1;
+    } else {
+      rf.vehicle = static_cast<int>(fl.integer("vehicle", 1, 0, 2)) - 1;
+    }
     rf.duration = fl.number("duration", 1e6, positive());
     if (rf.kind == RecoveryFaultKind::kBattery) rf.soc = fl.number("soc", 0.1, in_range(0, 1));
     if (rf.kind == RecoveryFaultKind::kOverweight)
       rf.force = fl.vec3("force", Eigen::Vector3d(0, 0, 30.0));
     fl.finish();
     if (rf.kind == RecoveryFaultKind::kLink)
-      for (LinkParams& lp : w.network.links)
-        if (rf.vehicle < 0 || lp.to == rf.vehicle + 1)
-          lp.outages.push_back({rf.t, rf.t + rf.duration});
+      for (LinkParams& lp : w.network.links) {
+        const bool cut = rf.pair[0] >= 0 ? (lp.from == rf.pair[0] && lp.to == rf.pair[1]) ||
+                                               (lp.from == rf.pair[1] && lp.to == rf.pair[0])
+                                         : rf.vehicle < 0 || lp.to == rf.vehicle + 1;
+        if (cut) lp.outages.push_back({rf.t, rf.t + rf.duration});
+      }
     if (rf.kind == RecoveryFaultKind::kRtk)
       for (int k = 0; k < 2; ++k)
         if (rf.vehicle < 0 || rf.vehicle == k)

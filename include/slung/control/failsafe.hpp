@@ -4,7 +4,8 @@
 //   pilot       the pilot's abort button (immediate)
 //   battery     battery below its lower bound (immediate)
 //   overweight  load on either multirotor over 1.5 kg for more than 0.5 s
-//   link        no message received for more than 0.5 s
+//   link        no message on one of a vehicle's links for more than 0.5 s ("loss of
+//               communication between any of the vehicles"): each link has its own timer
 //   rtk         RTK lock lost for more than 1 s (code-GPS fallback meanwhile)
 // The monitor runs once per control period on per-vehicle measurements. A timed condition fires
 // at the first tick at which it has been observed continuously for its threshold, so the
@@ -40,7 +41,7 @@ struct VehicleHealth {
   double battery_fraction = 1.0;  // remaining capacity, 0..1
   double battery_voltage = 16.8;  // V
   double load = 0.0;              // kg, suspended-load reading of its load cell
-  double last_link_rx = 0.0;      // s, time of the last message received over the link
+  double last_link_rx = 0.0;      // s, last arrival on its stalest link (the oldest per-link time)
   bool rtk_fix = true;            // RTK solution locked
 };
 

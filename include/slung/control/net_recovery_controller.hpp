@@ -48,12 +48,16 @@ class NetRecoveryController final : public Controller {
  private:
   bool coordinating() const { return context().index == 0; }
   VehicleHealth health(const VehicleMeasurement& m) const;
+  // s, arrival time of the last message on its stalest live link (the failsafe's link input).
+  double link_rx(const VehicleMeasurement& m) const;
 
   NetRecoveryParams p_;
   // Radio.
   Message fw_msg_, nb_msg_;
   bool fw_valid_ = false, nb_valid_ = false;
-  double last_rx_ = 0.0;
+  double last_rx_ = 0.0;     // s, last message on any link (the link_age column)
+  double last_rx_fw_ = 0.0;  // s, last message from the fixed-wing
+  double last_rx_nb_ = 0.0;  // s, last message from the other multirotor
   // Team bus: the other vehicle's health and state (on 0), the coordinator's command (on 1).
   VehicleHealth nb_health_;
   Vec3 nb_p_ = Vec3::Zero(), nb_v_ = Vec3::Zero();

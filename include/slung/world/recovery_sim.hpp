@@ -44,16 +44,18 @@ const char* recovery_fault_name(RecoveryFaultKind k);
 // An injected fault. pilot: the abort button of `vehicle` at t. battery: the battery of
 // `vehicle` drops to `soc` at t (a failing cell). overweight: a snag pulls the net with `force`
 // ({n}, N) during [t, t + duration). link: every link into `vehicle` (all links if vehicle < 0)
-// is down during [t, t + duration) (the reader turns it into Network outages). rtk: the RTK
+// is down during [t, t + duration), or, with `pair` (two radio nodes), only the two links
+// between them (the reader turns it into Network outages). rtk: the RTK
 // receiver of `vehicle` loses lock during [t, t + duration) (reader: a GNSS fix interval; the
 // receiver bridges with code GPS).
 struct RecoveryFault {
   RecoveryFaultKind kind = RecoveryFaultKind::kPilot;
-  double t = 0.0;                 // s, injection time
-  int vehicle = 0;                // 0-based multirotor index; -1: both / all
-  double duration = 1e9;          // s
-  double soc = 0.1;               // battery: state of charge after the fault
-  Vec3 force = Vec3(0, 0, 30.0);  // overweight: N, {n}
+  double t = 0.0;                   // s, injection time
+  int vehicle = 0;                  // 0-based multirotor index; -1: both / all
+  double duration = 1e9;            // s
+  double soc = 0.1;                 // battery: state of charge after the fault
+  Vec3 force = Vec3(0, 0, 30.0);    // overweight: N, {n}
+  std::array<int, 2> pair{-1, -1};  // link: the two radio nodes cut (-1: by `vehicle`)
 };
 
 struct RecoverySimModel {
