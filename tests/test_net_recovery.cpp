@@ -311,39 +311,85 @@ TEST(Recovery, AlongTrackR0AgainstSimulation) {
 }
 
 // The same with a 10 Hz coordinator: the start fires at the first tick with time to impact <= T,
-// up to 0.1 s late; along_track_start compensates, leaving an error a t_late^2 / 2 < 2 cm
-// (uncompensated it would be up to v_net * 0.1 s = 0.8 m).
+// up to 0.1 s late. Re-timed at the start (along_track_retime: from rest at the net, to arrive
+// with the fixed-wing) the net reaches r_c within 2 cm plus one step of the integration, and its
+// reference starts at the net (no step); the plan started late as it was would be up to
+// v_net * 0.1 s late. A plan already at v_max (v_f 12) cannot be made faster: that net is late by
+// at most v_max times the lateness, 0.8 m, and never over v_max.
 TEST(Recovery, AlongTrackStartAtControlTicks) {
-  const AlongTrackPlan plan = plan_along_track({4, 3, 8}, 12, 60, 0);
-  double worst = 0, worst_uncomp = 0;
-  for (int k = 0; k < 20; ++k) {
-    const double phase = 0.005 * k;  // fixed-wing start phase relative to the ticks
-    const double dt_c = 0.1, dt = 0.001;
-    double x_f = -200.0 + 12.0 * phase;
-    AlongTrackState st, st_u;
-    double x_net = 0, x_net_u = 0;
-    for (int i = 0; x_f < plan.r_c; ++i) {
-      if (i % 100 == 0 && !st.active) {
-        const double tti = (plan.r_c - x_f) / 12.0;
-        if (tti <= plan.duration) {
-          st = along_track_start(plan, tti);
-          st_u = {true, 0.0};
+  const AlongTrackParams atp{4, 3, 8};
+  for (const double v_f : {10.0, 12.0}) {
+    const AlongTrackPlan plan = plan_along_track(atp, v_f, 60, 0);
+    double worst = 0, worst_late = 0, worst_speed = 0;
+    for (int k = 0; k < 20; ++k) {
+      const double phase = 0.005 * k;  // fixed-wing start phase relative to the ticks
+      const double dt = 0.001;
+      double x_f = -200.0 + v_f * phase;
+      AlongTrackPlan retimed = plan;
+      AlongTrackState st, st_late;
+      double x_net = 0, x_net_late = 0;
+      for (int i = 0; x_f < plan.r_c; ++i) {
+        if (i % 100 == 0 && !st.active) {
+          const double tti = (plan.r_c - x_f) / v_f;
+          if (tti <= plan.duration) {
+            retimed = along_track_retime(atp, plan, tti);
+            st = {true, 0.0};
+            st_late = {true, 0.0};
+            EXPECT_EQ(along_track_position(retimed, 0.0), 0.0);
+          }
         }
+        const AlongTrackSetpoint a = along_track_setpoint(retimed, st);
+        const AlongTrackSetpoint b = along_track_setpoint(plan, st_late);
+        x_net += a.v * dt + 0.5 * a.a * dt * dt;
+        x_net_late += b.v * dt + 0.5 * b.a * dt * dt;
+        worst_speed = std::max(worst_speed, a.v);
+        along_track_step(st, dt);
+        along_track_step(st_late, dt);
+        x_f += v_f * dt;
       }
-      x_net +=
-          along_track_setpoint(plan, st).v * dt + 0.5 * along_track_setpoint(plan, st).a * dt * dt;
-      x_net_u += along_track_setpoint(plan, st_u).v * dt +
-                 0.5 * along_track_setpoint(plan, st_u).a * dt * dt;
-      along_track_step(st, dt);
-      along_track_step(st_u, dt);
-      x_f += 12.0 * dt;
-      (void)dt_c;
+      worst = std::max(worst, std::abs(x_net - plan.r_c));
+      worst_late = std::max(worst_late, std::abs(x_net_late - plan.r_c));
     }
-    worst = std::max(worst, std::abs(x_net - plan.r_c));
-    worst_uncomp = std::max(worst_uncomp, std::abs(x_net_u - plan.r_c));
+    if (plan.v_net < atp.v_max) {
+      EXPECT_LT(worst, 0.02 + v_f * 0.001) << v_f;
+      EXPECT_GT(worst_late, 0.5 * plan.v_net * 0.1) << v_f;
+    } else {
+      EXPECT_LT(worst, atp.v_max * 0.1 + 0.02) << v_f;
+    }
+    EXPECT_LE(worst_speed, atp.v_max) << v_f;
   }
-  EXPECT_LT(worst, 0.02 + 12.0 * 0.001);
-  EXPECT_GT(worst_uncomp, 0.5);
+}
+
+// Re-timing: a start on time keeps v_net; late, the net goes faster (never over v_max); early,
+// slower; R = v T - v^2 / (2 a) holds for the new speed.
+TEST(Recovery, AlongTrackRetime) {
+  const AlongTrackParams atp{4, 3, 8};
+  const AlongTrackPlan plan = plan_along_track(atp, 10, 40, 0);  // v_net 6
+  ASSERT_TRUE(plan.feasible);
+  EXPECT_NEAR(along_track_retime(atp, plan, plan.duration).v_net, 6.0, 1e-9);
+  for (double T : {plan.duration - 1.0, plan.duration + 3.0}) {
+    const AlongTrackPlan r = along_track_retime(atp, plan, T);
+    EXPECT_NEAR(r.v_net * T - r.v_net * r.v_net / 6.0, 40.0, 1e-9) << T;
+    EXPECT_NEAR(r.duration, T, 1e-9);
+    EXPECT_NEAR(along_track_position(r, T), 40.0, 1e-9);
+  }
+  EXPECT_GT(along_track_retime(atp, plan, plan.duration - 1.0).v_net, 6.0);
+  EXPECT_LT(along_track_retime(atp, plan, plan.duration + 3.0).v_net, 6.0);
+  // Far too late: v_max, and the net arrives after the fixed-wing.
+  const AlongTrackPlan late = along_track_retime(atp, plan, 2.0);
+  EXPECT_EQ(late.v_net, 8.0);
+  EXPECT_GT(late.duration, 2.0);
+}
+
+// The degenerate plan: the fixed-wing's ground speed within v_floor of v_rel (a strong headwind):
+// hold the net at r_c instead of a crawl of R / v_net.
+TEST(Recovery, AlongTrackHoldBelowTheFloorSpeed) {
+  const AlongTrackParams atp{4, 3, 8, 1.5};
+  EXPECT_FALSE(plan_along_track(atp, 5.6, 40, 0).hold);  // v_net 1.6: 25 s
+  const AlongTrackPlan h = plan_along_track(atp, 5.4, 40, 0);
+  EXPECT_TRUE(h.hold);
+  EXPECT_EQ(h.v_net, 0.0);
+  EXPECT_FALSE(h.feasible);
 }
 
 // Too short a runway for the ramp: flagged infeasible, and the net still reaches r_c at T, at

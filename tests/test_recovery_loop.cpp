@@ -79,7 +79,8 @@ LoopResult fly_pass(double gps_amplitude, double offset, double r_c) {
       in.miss_detected = res.hit.outcome == CatchOutcome::kMiss;
       const SupervisorOutput out = supervisor_step(SupervisorParams{}, sup, in);
       if (out.start_along_track) {
-        along = along_track_start(plan, ip.time_to_impact);
+        plan = along_track_retime(atp, plan, ip.time_to_impact);
+        along = {true, 0.0};
         res.t_high_gain = t;
         res.plan = plan;
       }

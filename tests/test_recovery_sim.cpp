@@ -3,6 +3,7 @@
 // reason, latency and separation), determinism, the sweep API and scenario errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -223,6 +224,43 @@ TEST(Ch8Runs, SweepOnAHandfulOfSeedsIsDeterministicAndCounts) {
   EXPECT_NEAR(w.first, 0.4902, 1e-3);
   EXPECT_NEAR(w.second, 0.9433, 1e-3);
   std::printf("[measured] sweep of 4 seeds: %d successes\n", a.successes);
+}
+
+// Issue 14.1 through the whole world: ch8_recovery in headwinds of 6.8 m/s (the reported case:
+// a planned net speed near v_rel) and 8 m/s (the fixed-wing's ground speed at v_rel: the net
+// held at r_c) down runways at 0 and 135 degrees, each a 4-seed sweep of 80 s. Every run
+// catches with no defect: ref.along never moves more than v_max allows, the commanded along-track
+// speed stays within v_max (8 m/s), and the start comes at most the longest plan's duration
+// (27.3 s: 1.5 times the hold's 18.2 s travel over 40 m) plus 20 % (the prediction on a gusty
+// ground speed) before impact, not the 50 s of the defect.
+TEST(Ch8Runs, StrongHeadwindsAtAnyHeadingGiveAWellPosedReference) {
+  for (const double heading : {0.0, 135.0})
+    for (const double wind : {6.8, 8.0}) {
+      const double h = heading * 3.14159265358979323846 / 180.0;
+      char mean[96];
+      std::snprintf(mean, sizeof mean, "wind.mean=[%.6f,%.6f,0]", -wind * std::cos(h),
+                    -wind * std::sin(h));
+      io::SweepOptions o;
+      o.seeds = 4;
+      o.jobs = 2;
+      const io::SweepResult r = io::run_sweep(
+          scen("ch8_recovery"),
+          {mean, "fixed_wing.pattern.heading_deg=" + std::to_string(heading), "sim.duration=80"},
+          o);
+      for (const io::SweepRun& x : r.runs) {
+        const std::string at = std::string(mean) + " heading " + std::to_string(heading) +
+                               " seed " + std::to_string(x.seed);
+        EXPECT_TRUE(x.ok) << at << ": " << x.error;
+        EXPECT_TRUE(x.caught) << at;
+        EXPECT_EQ(x.defect, "none") << at;
+        EXPECT_LE(x.mission_along_speed_max_mps, 8.0 + 1e-6) << at;
+        EXPECT_LE(x.ref_along_step_max_m, 8.0 * 0.1 + 1e-6) << at;
+        EXPECT_LE(x.start_lead_s, 1.2 * 27.3) << at;
+        EXPECT_TRUE(x.success) << at;
+      }
+      std::printf("[measured] headwind %.1f m/s at %.0f deg: %d/%zu successes\n", wind, heading,
+                  r.successes, r.runs.size());
+    }
 }
 
 TEST(RecoverySim, ScenarioErrorsNameFileLineAndKey) {

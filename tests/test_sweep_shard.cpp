@@ -48,6 +48,12 @@ void expect_same_run(const io::SweepRun& a, const io::SweepRun& b, bool with_wal
   EXPECT_TRUE(same(a.uav2_peak_tension_n, b.uav2_peak_tension_n)) << a.seed;
   EXPECT_TRUE(same(a.catch_edge_distance_m, b.catch_edge_distance_m)) << a.seed;
   EXPECT_EQ(a.abort_reason, b.abort_reason) << a.seed;
+  EXPECT_EQ(a.defect, b.defect) << a.seed;
+  EXPECT_TRUE(same(a.ref_along_step_max_m, b.ref_along_step_max_m)) << a.seed;
+  EXPECT_TRUE(same(a.mission_along_speed_max_mps, b.mission_along_speed_max_mps)) << a.seed;
+  EXPECT_TRUE(same(a.start_lead_s, b.start_lead_s)) << a.seed;
+  EXPECT_TRUE(same(a.catch_net_along_m, b.catch_net_along_m)) << a.seed;
+  EXPECT_TRUE(same(a.catch_relative_speed_mps, b.catch_relative_speed_mps)) << a.seed;
   if (with_wall_time) {
     EXPECT_TRUE(same(a.wall_time_s, b.wall_time_s)) << a.seed;
   }
@@ -143,6 +149,9 @@ TEST(SweepShard, PerRunJsonRoundTripIsExact) {
   runs[0].uav1_peak_tension_n = 123.456789012345678;
   runs[0].uav2_peak_tension_n = 1e-300;
   runs[0].wall_time_s = 0.123456789;
+  runs[0].start_lead_s = 8.88125;
+  runs[0].catch_net_along_m = 37.2333;
+  runs[0].catch_relative_speed_mps = 1.0 / 7.0;
   runs[1].seed = 2;  // missed: no crossing, no catch (the sentinels -1 and 0)
   runs[1].ok = true;
   runs[1].abort_reason = "fence";
@@ -156,6 +165,9 @@ TEST(SweepShard, PerRunJsonRoundTripIsExact) {
   runs[3].crossing_centre_distance_m = 0.0;
   runs[3].catch_edge_distance_m = 0.0;
   runs[3].abort_reason = "weight";
+  runs[3].defect = "reference_jump";  // and its reference stepped (issue 14.1)
+  runs[3].ref_along_step_max_m = 4.8125;
+  runs[3].mission_along_speed_max_mps = 16.0625;
   runs[4].seed = 0;  // the defaults
   for (const io::SweepRun& x : runs) {
     const nlohmann::json j = io::sweep_run_json(x);
@@ -171,6 +183,15 @@ TEST(SweepShard, PerRunJsonRoundTripIsExact) {
   EXPECT_EQ(j.at("caught"), 0);
   EXPECT_FALSE(j.contains("error"));
   EXPECT_EQ(io::sweep_run_json(runs[2]).at("error"), runs[2].error);
+  EXPECT_EQ(j.at("defect"), "none");
+  // A journal written before the defect fields existed reads with no defect.
+  nlohmann::json old = io::sweep_run_json(runs[0]);
+  for (const char* k : {"defect", "ref_along_step_max_m", "mission_along_speed_max_mps"})
+    old.erase(k);
+  const io::SweepRun o = io::sweep_run_from_json(old);
+  EXPECT_EQ(o.defect, "none");
+  EXPECT_TRUE(o.success);
+  EXPECT_EQ(o.ref_along_step_max_m, 0.0);
   // A whole sweep.json reads back to the same text.
   io::SweepResult r = fake_shard(2, 3, 10);
   r.runs.push_back(runs[2]);
@@ -302,4 +323,18 @@ TEST(SweepShard, MergeRefusesShardsThatDoNotBelongTogether) {
   EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   std::ofstream(fs::path(bad) / "sweep.json") << "{\"scenario\": \"fake\"}";
   EXPECT_EQ(merge_error({a, b, bad}).rfind(bad + "/sweep.json: not a sweep.json (", 0), 0u);
+}
+
+TEST(SweepShard, DefectFromTheReferenceMetrics) {
+  // Issue 14.1: a jump of the reference or a breach of v_max is a defect (not a success).
+  EXPECT_EQ(io::sweep_defect({}), "none");  // no coordinator reference logged
+  EXPECT_EQ(io::sweep_defect({{"ref_along_jump_m", 0.0},
+                              {"mission_along_speed_max_mps", 8.0},
+                              {"along_v_max_mps", 8.0}}),
+            "none");
+  EXPECT_EQ(io::sweep_defect({{"ref_along_jump_m", 4.0}, {"along_v_max_mps", 8.0}}),
+            "reference_jump");
+  EXPECT_EQ(io::sweep_defect({{"ref_along_jump_m", 1e-5}}), "reference_jump");
+  EXPECT_EQ(io::sweep_defect({{"mission_along_speed_max_mps", 8.01}, {"along_v_max_mps", 8.0}}),
+            "speed_breach");
 }

@@ -31,8 +31,26 @@ void coordinator_init(const NetRecoveryParams& p, CoordinatorState& s, const Vec
   const Vec3 pbp = runway_from_ned(p.runway, net_p0);
   s.gen.x = cross_track(pbp);
   s.x_hold = pbp.x();
+  s.x_wait = pbp.x();
   s.x_ref = pbp.x();
 }
+
+namespace {
+
+// s: how long the along-track hold law (gain k, speed limit v_h, slew `brake`) takes to bring
+// the net from rest over a distance R to within 0.25 m of its target: the slew to v_h, the run
+// at v_h until the error is v_h / k, then the exponential approach.
+double hold_travel_time(const NetRecoveryParams& p, double R) {
+  constexpr double kWithin = 0.25;  // m
+  const double k = p.along_hold_gain;
+  const double v_h = std::min(p.along_hold_speed, p.along.v_max);
+  const double e_sat = v_h / k;
+  const double e_tail = std::min(std::max(R, kWithin), e_sat);
+  return std::max(R - e_sat, 0.0) / v_h + v_h / (2.0 * p.along_brake) +
+         std::log(e_tail / kWithin) / k;
+}
+
+}  // namespace
 
 void coordinator_step(const NetRecoveryParams& p, CoordinatorState& s, const CoordinatorInput& in,
                       double dtc, bool full, ControlOutput& out) {
@@ -43,12 +61,29 @@ void coordinator_step(const NetRecoveryParams& p, CoordinatorState& s, const Coo
   if (in.fw_valid) {
     pf = in.fw_p;
     vf = in.fw_v;
-    ip = predict_impact(rw, pf, vf, p.gate);
+    // The fixed-wing's velocity through a first-order low-pass (time constant v_f_tau, on the
+    // coordinator's ticks): the impact prediction, the plan and the start test see its trend,
+    // not each gust.
+    if (!s.fw_v_valid) {
+      s.fw_v = vf;
+      s.fw_v_valid = true;
+    } else if (full) {
+      s.fw_v += dtc / (p.v_f_tau + dtc) * (vf - s.fw_v);
+    }
+    ip = predict_impact(rw, pf, s.fw_v, p.gate);
   }
   // Section 8.3.3: the net centre from the multirotors' positions.
   const Vec3 p_bar = net_centroid(in.p1, in.p2, p.net_offset);
   const Vec3 pbp = runway_from_ned(rw, p_bar);
-  if (full && !s.along.active) s.plan = plan_along_track(p.along, ip.v_along, rw.r_c, pbp.x());
+  if (full && !s.along.active) {
+    // The plan from where the reference is now (so that it starts without a step). Holding at
+    // r_c, the start must leave the hold law time to get there, with a margin: at a ground
+    // speed near v_rel, a gust changes the fixed-wing's time to impact by tens of percent.
+    constexpr double kHoldMargin = 1.5;
+    s.plan = plan_along_track(p.along, ip.v_along, rw.r_c, s.x_ref);
+    if (s.plan.hold)
+      s.plan.duration = kHoldMargin * hold_travel_time(p, std::abs(rw.r_c - s.x_ref));
+  }
   SupervisorInput si;
   si.t = in.t;
   si.time_to_impact = ip.time_to_impact;
@@ -69,10 +104,25 @@ void coordinator_step(const NetRecoveryParams& p, CoordinatorState& s, const Coo
       s.abort_cmd = abort_targets(in.p1, in.p2, p.abort);
     }
     if (mode == RecoveryMode::kReturn) s.x_hold = pbp.x();
-    if (before == RecoveryMode::kStart) s.along.active = false;
+    if (before == RecoveryMode::kStart) {
+      s.along.active = false;
+      // A pass that ended without a catch: back to the waiting point for the next.
+      if (s.hold_rc && mode != RecoveryMode::kCatch) s.x_hold = s.x_wait;
+      s.hold_rc = false;
+    }
   }
   if (!full || mode == RecoveryMode::kAbort) return;
-  if (s.sup_out.start_along_track) s.along = along_track_start(s.plan, ip.time_to_impact);
+  if (s.sup_out.start_along_track) {
+    if (s.plan.hold) {
+      // The degenerate plan: the hold law takes the net to r_c and holds it there.
+      s.hold_rc = true;
+      s.x_hold = rw.r_c;
+    } else {
+      // The profile from rest at the reference, timed to the fixed-wing's arrival.
+      s.plan = along_track_retime(p.along, s.plan, ip.time_to_impact);
+      s.along = {true, 0.0};
+    }
+  }
 
   // Cross-track generator (8.4)-(8.7) with the mode's profile, net law (8.8).
   TrackingInput tin;
@@ -87,29 +137,30 @@ void coordinator_step(const NetRecoveryParams& p, CoordinatorState& s, const Coo
   const Vec2 v_cross = net_cross_track_velocity(s.gen, cross_track(pbp), tp.k_p);
 
   // Along track: the open-loop profile in start; otherwise hold (or brake) with a slew limit.
+  // Either way the command stays within v_max.
+  const double v_max = p.along.v_max;
   AlongTrackSetpoint as;
   if (mode == RecoveryMode::kStart && s.along.active) {
     as = along_track_setpoint(s.plan, s.along);
-    s.x_ref = along_track_position(s.plan, s.along.t);
-    // The formation lags the open-loop profile (adaptive bias building up, the net trailing on
-    // its cables): a proportional pull of the net's along-track position toward the profile's,
-    // as (8.8) does across the track, so the net is at r_c when the fixed-wing arrives.
-    as.v += p.along_gain * (s.x_ref - pbp.x());
+    s.x_ref = along_track_position(s.plan, s.along.t + dtc);
+    // Optional: a proportional pull of the net's along-track position toward the profile's, as
+    // (8.8) does across the track (along_gain; 0: the thesis' open-loop profile).
+    as.v = std::clamp(as.v + p.along_gain * (along_track_position(s.plan, s.along.t) - pbp.x()),
+                      -v_max, v_max);
     s.v_along = as.v;
     s.a_along = as.a;
   } else {
     double target = 0.0;
     if (mode != RecoveryMode::kCatch) {
-      target = std::clamp(p.along_hold_gain * (s.x_hold - pbp.x()), -p.along_hold_speed,
-                          p.along_hold_speed);
-      s.x_ref = s.x_hold;
-    } else {
-      s.x_ref = pbp.x();
+      const double v_h = std::min(p.along_hold_speed, v_max);
+      target = std::clamp(p.along_hold_gain * (s.x_hold - pbp.x()), -v_h, v_h);
     }
     const double a = std::clamp((target - s.v_along) / dtc, -p.along_brake, p.along_brake);
     s.a_along = a;
     s.v_along += a * dtc;
     as = {s.v_along - a * dtc, a};  // velocity at the start of the period + its slope
+    // The reference the command implies: its integral over the period.
+    s.x_ref += as.v * dtc + 0.5 * a * dtc * dtc;
   }
   // (8.9) the mission velocity of the formation.
   s.mission = mission_setpoint(rw, as, v_cross, s.gen.a);

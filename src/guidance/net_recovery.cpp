@@ -1,5 +1,8 @@
 #include "slung/guidance/net_recovery.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "slung/sim/integrators.hpp"
 
 namespace slung {
@@ -97,13 +100,17 @@ TrackingStepInfo tracking_update(const TrackingGeneratorParams& p, const RunwayF
   return info;
 }
 
-AlongTrackPlan plan_along_track(const AlongTrackParams& p, double v_f, double r_c, double x_start) {
+namespace {
+
+// The plan of a net cruising at v_net (already limited): ramp, cruise, duration and r0.
+AlongTrackPlan plan_with_speed(const AlongTrackParams& p, double v_f, double r_c, double x_start,
+                               double v_net) {
   AlongTrackPlan plan;
   plan.v_f = v_f;
   plan.accel = p.a_max;
   plan.x_start = x_start;
   plan.r_c = r_c;
-  plan.v_net = std::clamp(v_f - p.v_rel, 0.0, p.v_max);
+  plan.v_net = v_net;
   const double dist = std::max(r_c - x_start, 0.0);
   const double a = std::max(p.a_max, 1e-9);
   const double d_ramp = plan.v_net * plan.v_net / (2.0 * a);
@@ -136,8 +143,29 @@ AlongTrackPlan plan_along_track(const AlongTrackParams& p, double v_f, double r_
   return plan;
 }
 
-AlongTrackState along_track_start(const AlongTrackPlan& plan, double time_to_impact) {
-  return {true, std::max(0.0, plan.duration - time_to_impact)};
+}  // namespace
+
+AlongTrackPlan plan_along_track(const AlongTrackParams& p, double v_f, double r_c, double x_start) {
+  const double v_net = std::clamp(v_f - p.v_rel, 0.0, p.v_max);
+  if (v_f - p.v_rel < p.v_floor) {
+    // Degenerate: the net would crawl for R / v_net; it holds at r_c instead.
+    AlongTrackPlan plan = plan_with_speed(p, v_f, r_c, x_start, 0.0);
+    plan.hold = true;
+    return plan;
+  }
+  return plan_with_speed(p, v_f, r_c, x_start, v_net);
+}
+
+AlongTrackPlan along_track_retime(const AlongTrackParams& p, const AlongTrackPlan& plan,
+                                  double time_to_impact) {
+  if (plan.hold || !(time_to_impact > 0.0)) return plan;
+  const double T = time_to_impact, a = std::max(p.a_max, 1e-9);
+  const double R = std::max(plan.r_c - plan.x_start, 0.0);
+  // R = v T - v^2 / (2 a): v = a T - sqrt((a T)^2 - 2 a R); without a real root even a ramp all
+  // the way is too slow, and the net goes as fast as it may.
+  const double disc = a * T * a * T - 2.0 * a * R;
+  const double v = disc >= 0.0 ? a * T - std::sqrt(disc) : std::sqrt(2.0 * a * R);
+  return plan_with_speed(p, plan.v_f, plan.r_c, plan.x_start, std::clamp(v, 0.0, p.v_max));
 }
 
 AlongTrackSetpoint along_track_setpoint(const AlongTrackPlan& plan, const AlongTrackState& s) {

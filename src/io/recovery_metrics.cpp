@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slung/control/supervisor.hpp"
+#include "slung/guidance/virtual_runway.hpp"
 #include "slung/io/metrics.hpp"
 
 namespace slung::io {
@@ -74,6 +76,37 @@ Metrics recovery_metrics(const Series& s, const RecoverySim& sim) {
     }
   }
   r["load_cell_max_kg"] = load_max;
+  // The coordinator's reference (issue 14.1), until an abort: the largest change of ref.along
+  // between two log rows against what v_max allows in that time (at least one coordinator
+  // period, its update), the largest along-track component of the commanded mission velocity
+  // against v_max, and the time to impact when the start profile began.
+  if (s.has("ref.along") && s.has("ref.v.x")) {
+    const std::vector<double>& xr = s["ref.along"];
+    const std::vector<double>&vx = s["ref.v.x"], &vy = s["ref.v.y"], &vz = s["ref.v.z"];
+    double step = 0.0, excess = 0.0, speed = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (o.abort_time >= 0 && t[i] > o.abort_time) break;
+      speed = std::max(speed,
+                       std::abs(runway_vector_from_ned(m.runway, Vec3(vx[i], vy[i], vz[i])).x()));
+      if (i == 0) continue;
+      const double d = std::abs(xr[i] - xr[i - 1]);
+      step = std::max(step, d);
+      excess = std::max(excess, d - m.along_v_max * std::max(t[i] - t[i - 1], m.coordinator_dt));
+    }
+    r["ref_along_step_max_m"] = step;
+    r["ref_along_jump_m"] = excess;
+    r["mission_along_speed_max_mps"] = speed;
+    r["along_v_max_mps"] = m.along_v_max;
+  }
+  if (s.has("sup.mode") && s.has("sup.time_to_impact")) {
+    const std::vector<double>&mode = s["sup.mode"], &tti = s["sup.time_to_impact"];
+    const double start = static_cast<double>(RecoveryMode::kStart);
+    for (std::size_t i = 0; i < n; ++i)
+      if (mode[i] == start) {
+        r["start_lead_s"] = tti[i];
+        break;
+      }
+  }
   r["weight_failsafe_count"] = o.weight_failsafe ? 1 : 0;
   r["abort_count"] = o.abort != AbortReason::kNone ? 1 : 0;
   r["catch_after_abort_count"] = o.catches_after_abort;

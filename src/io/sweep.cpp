@@ -70,6 +70,19 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {static_cast<int>(i), static_cast<int>(k)};
 }
 
+std::string sweep_defect(const Metrics& m) {
+  const auto get = [&](const char* k, double def) {
+    const auto it = m.find(k);
+    return it == m.end() ? def : it->second;
+  };
+  // By the coordinator's own limits, with 1 um (1 um/s) for rounding.
+  if (get("ref_along_jump_m", 0.0) > 1e-6) return "reference_jump";
+  if (get("mission_along_speed_max_mps", 0.0) >
+      get("along_v_max_mps", std::numeric_limits<double>::infinity()) + 1e-6)
+    return "speed_breach";
+  return "none";
+}
+
 SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>& overrides,
                         std::uint64_t seed, bool keep_run, const std::string& out_dir) {
   SweepRun run;
@@ -93,7 +106,14 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
       return it == rr.metrics.end() ? def : it->second;
     };
     run.caught = get("caught_count", 0) > 0;
-    run.success = rr.ok && run.caught && run.abort_reason == "none";
+    run.ref_along_step_max_m = get("ref_along_step_max_m", 0.0);
+    run.mission_along_speed_max_mps = get("mission_along_speed_max_mps", 0.0);
+    run.defect = sweep_defect(rr.metrics);
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    run.start_lead_s = get("start_lead_s", nan);
+    run.catch_net_along_m = get("catch_net_along_m", nan);
+    run.catch_relative_speed_mps = get("catch_relative_speed_mps", nan);
+    run.success = rr.ok && run.caught && run.abort_reason == "none" && run.defect == "none";
     run.crossing_centre_distance_m = get("crossing_centre_distance_m", -1.0);
     run.uav1_peak_tension_n = get("uav1_peak_tension_n", 0.0);
     run.uav2_peak_tension_n = get("uav2_peak_tension_n", 0.0);
@@ -398,6 +418,15 @@ json sweep_run_json(const SweepRun& x) {
       {"uav1_peak_tension_n", x.uav1_peak_tension_n},
       {"uav2_peak_tension_n", x.uav2_peak_tension_n},
       {"abort_reason", x.abort_reason},
+      {"defect", x.defect},
+      {"ref_along_step_max_m", x.ref_along_step_max_m},
+      {"mission_along_speed_max_mps", x.mission_along_speed_max_mps},
+      {"start_lead_s", std::isfinite(x.start_lead_s) ? json(x.start_lead_s) : json(nullptr)},
+      {"catch_net_along_m",
+       std::isfinite(x.catch_net_along_m) ? json(x.catch_net_along_m) : json(nullptr)},
+      {"catch_relative_speed_mps", std::isfinite(x.catch_relative_speed_mps)
+                                       ? json(x.catch_relative_speed_mps)
+                                       : json(nullptr)},
       {"wall_time_s", x.wall_time_s}};
   if (!x.ok) e["error"] = x.error;
   return e;
@@ -416,6 +445,17 @@ SweepRun sweep_run_from_json(const json& j) {
   x.uav1_peak_tension_n = number_or(j.at("uav1_peak_tension_n"), nan);
   x.uav2_peak_tension_n = number_or(j.at("uav2_peak_tension_n"), nan);
   x.abort_reason = j.at("abort_reason").get<std::string>();
+  // Journals written before issue 14.1 have no defect fields.
+  if (const auto it = j.find("defect"); it != j.end()) x.defect = it->get<std::string>();
+  if (const auto it = j.find("ref_along_step_max_m"); it != j.end())
+    x.ref_along_step_max_m = number_or(*it, 0.0);
+  if (const auto it = j.find("mission_along_speed_max_mps"); it != j.end())
+    x.mission_along_speed_max_mps = number_or(*it, 0.0);
+  for (const auto& [key, field] :
+       {std::pair{"start_lead_s", &x.start_lead_s},
+        std::pair{"catch_net_along_m", &x.catch_net_along_m},
+        std::pair{"catch_relative_speed_mps", &x.catch_relative_speed_mps}})
+    if (const auto it = j.find(key); it != j.end()) *field = number_or(*it, nan);
   x.wall_time_s = number_or(j.at("wall_time_s"), nan);
   return x;
 }
@@ -428,7 +468,7 @@ json sweep_json_object(const SweepResult& r) {
   j["success_rate"] = r.success_rate;
   j["success_rate_ci95"] = {r.wilson_low, r.wilson_high};
   j["interval"] = "Wilson score, 95 %";
-  j["success"] = "caught and no abort";
+  j["success"] = "caught, no abort and no defect";
   j["jobs"] = r.jobs;
   j["wall_time_s"] = r.wall_time_s;
   j["overrides"] = r.overrides;

@@ -205,6 +205,8 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   team.along.v_max = co.number("v_max", team.along.v_max, positive());
   team.along_hold_gain = co.number("hold_gain", team.along_hold_gain, positive());
   team.along_gain = co.number("along_gain", team.along_gain, non_negative());
+  team.along.v_floor = co.number("v_floor", team.along.v_floor, non_negative());
+  team.v_f_tau = co.number("v_f_tau", team.v_f_tau, non_negative());
   team.along_hold_speed = co.number("hold_speed", team.along_hold_speed, positive());
   team.along_brake = co.number("brake", team.along_brake, positive());
   w.crossing_gate = co.number("crossing_gate", w.crossing_gate, positive());
@@ -366,6 +368,8 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   // The team's controller: the coordinator's timing, the planned start of the net.
   net_recovery_plan(team, w.runway, w.gate, w.initial[0].p, w.initial[1].p, w.initial[2].p,
                     w.mb.bodies[static_cast<std::size_t>(w.net)].mass, dt, w.rates.control_period);
+  w.along_v_max = team.along.v_max;
+  w.coordinator_dt = team.coordinator_dt;
   ControllerWorld cw;
   cw.family = "recovery";
   cw.vehicles = 2;

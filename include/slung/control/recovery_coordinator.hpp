@@ -27,6 +27,9 @@ struct NetRecoveryParams {
   double along_hold_gain = 0.5;  // 1/s, along-track position hold outside the start profile
   // 1/s: during start, v += along_gain (x_profile - x_net); 0 = the profile purely open loop.
   double along_gain = 0.5;
+  // s, time constant of the low-pass on the fixed-wing's velocity (from its RTK broadcast) that
+  // the impact prediction, the plan and the start test use: a gust does not jerk them.
+  double v_f_tau = 2.0;
   double along_hold_speed = 3.0;  // m/s
   double along_brake = 3.0;       // m/s^2, along-track slew (hold, brake after the catch)
   SupervisorParams supervisor;
@@ -63,7 +66,13 @@ struct CoordinatorState {
   AlongTrackState along;
   double v_along = 0.0, a_along = 0.0;  // along-track command outside the profile
   double x_hold = 0.0;                  // m, along-track hold target
-  double x_ref = 0.0;                   // m, along-track reference position (logged)
+  double x_wait = 0.0;                  // m, where the net waits for a pass (its start)
+  // m, along-track reference position (logged): the profile's position during start, otherwise
+  // the integral of the commanded along-track velocity; it moves at most v_max per second.
+  double x_ref = 0.0;
+  bool hold_rc = false;      // this pass's plan is to hold the net at r_c (AlongTrackPlan::hold)
+  Vec3 fw_v = Vec3::Zero();  // m/s, {n}: the fixed-wing's velocity, low-passed (v_f_tau)
+  bool fw_v_valid = false;
   MissionSetpoint mission;
   double t_mission = 0.0;  // s, coordinator tick of `mission`
   bool released = false;   // abort: the net is dropped

@@ -92,6 +92,11 @@ struct AlongTrackParams {
   double v_rel = 4.0;  // m/s, desired speed of the fixed-wing relative to the net at r_c
   double a_max = 3.0;  // m/s^2, net acceleration of the linear velocity profile
   double v_max = 8.0;  // m/s, net along-track speed limit
+  // m/s: below this net speed (v_f - v_rel < v_floor: the fixed-wing's ground speed near v_rel,
+  // a strong headwind) the profile degenerates (T = R / v_net grows without bound); the plan is
+  // then to hold the net at r_c (AlongTrackPlan::hold), the catch at the fixed-wing's own
+  // ground speed, below v_rel + v_floor.
+  double v_floor = 1.5;
 };
 
 // The plan for one pass: the net, at rest at x_p = x_start, accelerates at `accel` to `v_net`
@@ -114,8 +119,18 @@ struct AlongTrackPlan {
   double start_distance = 0.0;  // m, v_f T: the fixed-wing's distance to r_c at the start
   double speed_at_rc = 0.0;     // m/s, net speed at r_c
   bool feasible = false;        // the net reaches v_net before r_c (and v_net > 0)
+  bool hold = false;            // v_f - v_rel below v_floor: hold the net at r_c (v_net = 0)
 };
 AlongTrackPlan plan_along_track(const AlongTrackParams& p, double v_f, double r_c, double x_start);
+
+// The plan re-timed at its start, so that the net, from rest at x_start at profile time 0,
+// reaches r_c when the fixed-wing does, `time_to_impact` later: the cruise speed v of
+// R = v T - v^2 / (2 a) (its smaller root; T >= R / v + v / (2 a)), within [0, v_max]. A start on
+// time keeps the plan's v_net, a late one gives a faster net, an early one a slower net, and the
+// reference starts at the net's position: it never steps. If even v_max (or accelerating all the
+// way) cannot make it, the net is at r_c after the fixed-wing (a catch before r_c).
+AlongTrackPlan along_track_retime(const AlongTrackParams& p, const AlongTrackPlan& plan,
+                                  double time_to_impact);
 
 struct AlongTrackState {
   bool active = false;
@@ -126,11 +141,6 @@ struct AlongTrackSetpoint {
   double v = 0.0;  // m/s, along-track velocity v_{d,x}^p
   double a = 0.0;  // m/s^2, along-track acceleration feed-forward
 };
-
-// Starts the profile. With the time to impact measured at the triggering control tick, the
-// profile starts at t = max(0, T - time_to_impact) so a trigger that comes up to one control
-// period late does not make the net late by that period (it then lags by a t^2 / 2 only).
-AlongTrackState along_track_start(const AlongTrackPlan& plan, double time_to_impact);
 
 // The linear velocity profile with constant acceleration: v(t) = min(a t, v_net) (inactive: 0).
 AlongTrackSetpoint along_track_setpoint(const AlongTrackPlan& plan, const AlongTrackState& s);

@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -22,7 +24,18 @@ struct SweepRun {
   bool ok = false;
   std::string error;
   bool caught = false;
-  bool success = false;                      // caught and not aborted
+  bool success = false;  // caught, not aborted, and no defect
+  // The coordinator's reference misbehaved (issue 14.1): "none", "reference_jump" (ref.along
+  // moved more than v_max allows between two log rows) or "speed_breach" (the commanded
+  // along-track speed above coordinator.v_max). Old journals without it read as "none".
+  std::string defect = "none";
+  double ref_along_step_max_m = 0.0, mission_along_speed_max_mps = 0.0;
+  // s, truth time to impact when the start profile began (NaN: never started; null in JSON);
+  // m and m/s, where along the runway the net caught and the fixed-wing's speed relative to it
+  // (NaN without a catch). Absent in old journals: NaN.
+  double start_lead_s = std::numeric_limits<double>::quiet_NaN();
+  double catch_net_along_m = std::numeric_limits<double>::quiet_NaN();
+  double catch_relative_speed_mps = std::numeric_limits<double>::quiet_NaN();
   double crossing_centre_distance_m = -1.0;  // first crossing's distance from the net centre
   double uav1_peak_tension_n = 0.0, uav2_peak_tension_n = 0.0;
   double catch_edge_distance_m = 0.0;
@@ -115,6 +128,11 @@ void tally(SweepResult& r);
 // std::runtime_error saying so.
 SweepResult run_sweep(const std::string& file, const std::vector<std::string>& overrides,
                       const SweepOptions& opt);
+
+// A run's defect from its metrics (SweepRun::defect): "reference_jump" when ref_along_jump_m
+// (the change of ref.along beyond v_max times the time between rows) is above 1 um,
+// "speed_breach" when mission_along_speed_max_mps is above along_v_max_mps, else "none".
+std::string sweep_defect(const std::map<std::string, double>& metrics);
 
 // One per_run entry of sweep.json, and back: sweep_run_from_json(sweep_run_json(x)) == x (a null
 // miss_distance_m / catch_edge_distance_m reads back as -1 / 0, a null tension or time as NaN).

@@ -88,6 +88,10 @@ struct RecoverySimModel {
   VirtualRunway runway;
   ImpactGate gate;
   double crossing_gate = 30.0;  // m, plane crossings farther from the net centre are ignored
+  // The team coordinator's along-track speed limit (m/s) and period (s), for the metrics that
+  // check its reference (ref.along never steps, |ref.v| along the runway within v_max).
+  double along_v_max = 8.0;
+  double coordinator_dt = 0.1;
 
   // The multirotors' controller (controller.type, default net_recovery).
   std::shared_ptr<const ControllerSpec> controller;
