@@ -330,13 +330,13 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
     if (rf.kind == RecoveryFaultKind::kLink && fl.has("pair")) {
       // One pair's two links (radio nodes: the fixed-wing 0, uav1 1, uav2 2).
       if (fl.has("vehicle")) fl.fail("vehicle", "give either vehicle or pair, not both");
-      const std::string pr =
+      const std::string pair =
           fl.choice("pair", "uav1-uav2",
                     {"uav1-uav2", "uav2-uav1", "uav1-fw", "fw-uav1", "uav2-fw", "fw-uav2"});
       const auto node = [](std::string_view n) { return n == "fw" ? 0 : n == "uav1" ? 1 : 2; };
-      const std::size_t dash = pr.find('-');
-      rf.pair = {node(std::string_view(pr).substr(0, dash)),
-                 node(std::string_view(pr).substr(dash + 1))};
+      const std::size_t dash = pair.find('-');
+      rf.pair = {node(std::string_view(pair).substr(0, dash)),
+                 node(std::string_view(pair).substr(dash + 1))};
       rf.vehicle = -1;
     } else {
       rf.vehicle = static_cast<int>(fl.integer("vehicle", 1, 0, 2)) - 1;
