@@ -32,7 +32,8 @@ struct Pass {
   double t_start = -1.0;   // s, when start began
   double tti_start = 0.0;  // s, the true time to impact then
   double x_net_at_impact = 0.0;
-  bool held = false;  // the plan at the start was the hold at r_c
+  double plan_miss = 0.0;  // m, the started profile's position at the true impact time - r_c
+  bool held = false;       // the plan at the start was the hold at r_c
 };
 
 // The fixed-wing at ground speed v_g (plus `gust(t)` along the runway) from 300 m before r_c;
@@ -65,6 +66,7 @@ Pass fly(const NetRecoveryParams& p, double v_g, Gust gust, double t_end = 120.0
       r.t_start = t;
       r.tti_start = (p.runway.r_c - x_f) / v_g;
       r.held = s.hold_rc;
+      r.plan_miss = along_track_position(s.plan, r.tti_start) - p.runway.r_c;
     }
     r.step_max = std::max(r.step_max, std::abs(s.x_ref - x_ref_prev));
     x_ref_prev = s.x_ref;
@@ -150,4 +152,28 @@ TEST(Coordinator, ReferenceNeverStepsOrExceedsVmaxAtAnyGroundSpeed) {
   for (const double pull : {0.0, 0.5})
     for (const double v_g : {16.0, 12.0, 9.0, 7.0, 5.6, 5.4, 5.0, 4.5, 4.0, 3.5})
       for (const double amp : {0.0, 1.5}) check_pass(pull, v_g, amp);
+}
+
+// Figure 8.8: the start sets the net moving so that it is at r_c when the fixed-wing arrives.
+// The start test fires on a coordinator tick, up to one tick after the planned start, so the
+// profile is re-timed there to the time left: at a constant ground speed (the prediction then
+// exact) the started profile reaches r_c at the fixed-wing's arrival wherever the net's cruise
+// speed v_g - v_rel is below v_max; started as planned it would arrive up to a tick late. Where
+// the plan is already at v_max (v_g >= v_rel + v_max = 12 m/s) a late start cannot be made up:
+// the net is then at most v_max * one tick short of r_c.
+TEST(Coordinator, TheStartTimesTheProfileToTheFixedWingsArrival) {
+  const NetRecoveryParams p = params();
+  for (const double v_g : {16.0, 14.3, 12.0, 10.7, 9.0, 7.0, 6.1}) {
+    const Pass r = fly(p, v_g, [](double) { return 0.0; });
+    ASSERT_GT(r.t_start, 0.0) << v_g;
+    ASSERT_FALSE(r.held) << v_g;
+    if (v_g - p.along.v_rel < p.along.v_max) {
+      EXPECT_NEAR(r.plan_miss, 0.0, 1e-6) << "v_g " << v_g;
+    } else {
+      EXPECT_LE(r.plan_miss, 1e-9) << "v_g " << v_g;
+      EXPECT_GE(r.plan_miss, -p.along.v_max * p.coordinator_dt - 1e-9) << "v_g " << v_g;
+    }
+    std::printf("[measured] v_g %.1f: start %.2f s before impact, profile at r_c %+.2e m\n", v_g,
+                r.tti_start, r.plan_miss);
+  }
 }

@@ -338,3 +338,25 @@ TEST(SweepShard, DefectFromTheReferenceMetrics) {
   EXPECT_EQ(io::sweep_defect({{"mission_along_speed_max_mps", 8.01}, {"along_v_max_mps", 8.0}}),
             "speed_breach");
 }
+
+TEST(SweepShard, ADefectIsNotASuccess) {
+  // Issue 14.1: the sweep's rate counts a caught run with a reference jump or a speed breach as
+  // a failure, like one that aborted or did not run to the end.
+  io::SweepRun run;
+  run.ok = true;
+  run.caught = true;
+  EXPECT_TRUE(io::sweep_run_success(run));
+  for (const char* d : {"reference_jump", "speed_breach"}) {
+    run.defect = d;
+    EXPECT_FALSE(io::sweep_run_success(run)) << d;
+  }
+  run.defect = "none";
+  run.abort_reason = "link";
+  EXPECT_FALSE(io::sweep_run_success(run));
+  run.abort_reason = "none";
+  run.caught = false;
+  EXPECT_FALSE(io::sweep_run_success(run));
+  run.caught = true;
+  run.ok = false;
+  EXPECT_FALSE(io::sweep_run_success(run));
+}

@@ -83,6 +83,10 @@ std::string sweep_defect(const Metrics& m) {
   return "none";
 }
 
+bool sweep_run_success(const SweepRun& run) {
+  return run.ok && run.caught && run.abort_reason == "none" && run.defect == "none";
+}
+
 SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>& overrides,
                         std::uint64_t seed, bool keep_run, const std::string& out_dir) {
   SweepRun run;
@@ -113,7 +117,7 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
     run.start_lead_s = get("start_lead_s", nan);
     run.catch_net_along_m = get("catch_net_along_m", nan);
     run.catch_relative_speed_mps = get("catch_relative_speed_mps", nan);
-    run.success = rr.ok && run.caught && run.abort_reason == "none" && run.defect == "none";
+    run.success = sweep_run_success(run);
     run.crossing_centre_distance_m = get("crossing_centre_distance_m", -1.0);
     run.uav1_peak_tension_n = get("uav1_peak_tension_n", 0.0);
     run.uav2_peak_tension_n = get("uav2_peak_tension_n", 0.0);

@@ -134,6 +134,10 @@ SweepResult run_sweep(const std::string& file, const std::vector<std::string>& o
 // "speed_breach" when mission_along_speed_max_mps is above along_v_max_mps, else "none".
 std::string sweep_defect(const std::map<std::string, double>& metrics);
 
+// Whether a run counts as a success in the sweep's rate: it ran to the end (ok), the fixed-wing
+// was caught, nothing aborted and the reference had no defect (issue 14.1).
+bool sweep_run_success(const SweepRun& run);
+
 // One per_run entry of sweep.json, and back: sweep_run_from_json(sweep_run_json(x)) == x (a null
 // miss_distance_m / catch_edge_distance_m reads back as -1 / 0, a null tension or time as NaN).
 // sweep_run_from_json throws nlohmann::json::exception on a missing key or a wrong type.
