@@ -13,6 +13,7 @@
 #include "slung/io/run.hpp"
 #include "slung/io/sweep.hpp"
 #include "slung/scenario/scenario.hpp"
+#include "slung/world/recovery_sim.hpp"
 
 using namespace slung;
 
@@ -74,20 +75,121 @@ TEST(RecoverySim, NominalCatchesInsideTheFenceWithoutTheWeightFailsafe) {
       r.metric("catch_relative_speed_mps"));
 }
 
-// The weight failsafe stays armed through the catch (Section 8.4.6). The nominal catch hits
-// 1.56 m off the middle: if the fixed-wing stayed there (no sliding in the sagging net) the near
-// multirotor would hold over 1.5 kg for longer than 0.5 s and abort a good catch.
+// The weight failsafe stays armed through the catch (Section 8.4.6): a snag that pulls the net
+// down by 30 N 4 s after the catch aborts "overweight" within 0.5 s + a control period, and
+// does not once the check is disarmed at the catch (failsafe.weight_after_catch false).
 TEST(RecoverySim, WeightFailsafeArmedThroughTheCatch) {
-  auto sc = scenario::load_scenario(scen("ch8_recovery"), {"catch.slide_tau=0"});
-  io::RunOptions opt;
-  opt.write_files = false;
-  const auto res = io::run_scenario(sc, opt);
-  ASSERT_TRUE(res.ok) << res.error;
-  std::printf("[measured] ch8_recovery without sliding: weight failsafe %g, abort '%s'\n",
-              res.metrics.at("weight_failsafe_count"), res.abort_reason.c_str());
-  EXPECT_EQ(res.metrics.at("caught_count"), 1);
-  EXPECT_EQ(res.metrics.at("weight_failsafe_count"), 1);
-  EXPECT_EQ(res.abort_reason, "overweight");
+  const std::string snag = "faults=[{type: overweight, t: 28, duration: 3, force: [0, 0, 30]}]";
+  for (const bool armed : {true, false}) {
+    auto sc = scenario::load_scenario(
+        scen("ch8_recovery"),
+        {snag, std::string("failsafe.weight_after_catch=") + (armed ? "true" : "false")});
+    io::RunOptions opt;
+    opt.write_files = false;
+    const auto res = io::run_scenario(sc, opt);
+    ASSERT_TRUE(res.ok) << res.error;
+    std::printf(
+        "[measured] ch8_recovery, snag after the catch, check %s: weight failsafe %g, "
+        "abort '%s'\n",
+        armed ? "armed" : "disarmed", res.metrics.at("weight_failsafe_count"),
+        res.abort_reason.c_str());
+    ASSERT_LT(res.metrics.at("catch_time_s"), 28.0);
+    EXPECT_EQ(res.metrics.at("caught_count"), 1);
+    EXPECT_EQ(res.metrics.at("weight_failsafe_count"), armed ? 1 : 0);
+    EXPECT_EQ(res.abort_reason, armed ? "overweight" : "none");
+  }
+}
+
+// The mesh as built (Section 8.4.3), leg by leg, against the law written out here from the
+// thread's facts: 0.3 mm nylon (E 2.5 GPa), 4 threads per leg, legs from the hook point to the
+// frame's corners, tension-only, the bottom rod (0.28 kg) lifted rather than pulled harder than
+// its weight. Net frame: x normal, y along the rods, z down the net; 5 x 3 m.
+TEST(NetMesh, LegsPullAsNylonThreadsFromTheHookToTheCorners) {
+  const auto sc = scenario::load_scenario(scen("ch8_recovery"), {});
+  RecoveryPlant p(sc.recovery, sc.seed);
+  const MultibodyModel& m = p.model().mb;
+  MbVector x = p.state().x;
+  const int fw = p.model().fw, net = p.model().net;
+  const Vec3 pn = mb_position(m, x, net);
+  const Mat3 R = mb_attitude(m, x, net).toRotationMatrix();
+  ASSERT_EQ(mb_velocity(m, x, net).norm(), 0.0);
+  const double EA = 2.5e9 * 4.0 * M_PI / 4.0 * 0.3e-3 * 0.3e-3;  // N
+  const double g = m.g;
+  p.mutable_state().caught = true;
+  const auto force_at = [&](const Vec3& hook, const Vec3& r_fw, Vec3* tau,
+                            const Vec3& v_fw = Vec3::Zero()) {
+    p.mutable_state().catch_point_net = hook;
+    mb_set_body(m, x, fw, pn + R * r_fw, R * v_fw);
+    return Vec3(R.transpose() * p.catch_force(x, tau));  // {net}
+  };
+  // The law: each stretched leg pulls the fixed-wing toward its corner with (E A / L0) x stretch
+  // plus 2 x 0.05 x sqrt(k m_fw) x the stretch rate; a slack leg does not pull at all.
+  const auto expected = [&](const Vec3& hook, const Vec3& r_fw, Vec3& tau, const Vec3& v_fw) {
+    Vec3 F = Vec3::Zero();
+    tau.setZero();
+    for (const double y : {-2.5, 2.5})
+      for (const double z : {-1.5, 1.5}) {
+        const Vec3 c(0.0, y, z);
+        const double L0 = (hook - c).norm(), l = (r_fw - c).norm();
+        if (l <= L0) continue;
+        const Vec3 u = (r_fw - c) / l;
+        const double k = EA / L0;
+        double T = std::max(0.0, k * (l - L0) + 2.0 * 0.05 * std::sqrt(k * 1.5) * u.dot(v_fw));
+        if (z > 0 && -u.z() > 0) T = std::min(T, 0.5 * 0.28 * g / -u.z());
+        F -= T * u;
+        tau += c.cross(T * u);
+      }
+    return F;
+  };
+  struct Case {
+    const char* what;
+    Vec3 hook, r_fw, v_fw = Vec3::Zero();
+  };
+  const Case cases[] = {
+      {"centre, 5 cm down: the top legs carry it, the bottom legs go slack", Vec3::Zero(),
+       Vec3(0, 0, 0.05)},
+      {"centre, 0.4 m into the net", Vec3::Zero(), Vec3(0.4, 0, 0)},
+      {"off-centre hook, pulled down and back", Vec3(0, 1.7, 0.4), Vec3(0.3, 1.6, 0.6)},
+      {"1 m above the hook: only the bottom legs, capped at the bottom rod's weight", Vec3::Zero(),
+       Vec3(0, 0, -1.0)},
+      {"5 mm down, rising at 5 m/s: the damping outweighs the top legs' stretch and the slack "
+       "bottom legs do not pull: no force",
+       Vec3::Zero(), Vec3(0, 0, 0.005), Vec3(0, 0, -5.0)},
+      {"0.2 m into the net, moving on into it at 3 m/s", Vec3::Zero(), Vec3(0.2, 0, 0.1),
+       Vec3(3.0, 0, 0)},
+  };
+  for (const Case& k : cases) {
+    Vec3 tau, tau_e;
+    const Vec3 F = force_at(k.hook, k.r_fw, &tau, k.v_fw);
+    const Vec3 Fe = expected(k.hook, k.r_fw, tau_e, k.v_fw);
+    std::printf("[measured] mesh, %s: F = (%.3f, %.3f, %.3f) N\n", k.what, F.x(), F.y(), F.z());
+    EXPECT_LT((F - Fe).norm(), 1e-9 * (1.0 + Fe.norm())) << k.what;
+    EXPECT_LT((tau - tau_e).norm(), 1e-9 * (1.0 + tau_e.norm())) << k.what;
+  }
+  // Above the hook the pull is the bottom rod's weight, whatever the stretch.
+  Vec3 tau;
+  EXPECT_NEAR(force_at(Vec3::Zero(), Vec3(0, 0, -1.0), &tau).z(), 0.28 * g, 1e-9);
+  // At the hook point the mesh is unstretched: no force.
+  EXPECT_EQ(force_at(Vec3(0, 1.0, 0.5), Vec3(0, 1.0, 0.5), &tau).norm(), 0.0);
+}
+
+// Figure 8.18: the catch's peak on the more loaded multirotor in 2.0-3.0 kgf (thesis: about
+// 2.5 kg on each as the fixed-wing enters), settling to the net and the fixed-wing's weight
+// (0.6 + 1.5 kg) with a give of the mesh below 1.5 m (half the net's height).
+TEST(RecoverySim, TheCatchAsBuiltAgainstFigure818) {
+  const Ran r = run("ch8_recovery");
+  const double p1 = r.metric("uav1_peak_tension_kg"), p2 = r.metric("uav2_peak_tension_kg");
+  std::printf(
+      "[measured] ch8_recovery catch: peak %.2f / %.2f kgf, give %.2f m, settled %.3f "
+      "kgf (hit %.2f m from the centre)\n",
+      p1, p2, r.metric("catch_give_m"), r.metric("hanging_tension_total_kg"),
+      r.metric("catch_centre_distance_m"));
+  EXPECT_GE(std::max(p1, p2), 2.0);
+  EXPECT_LE(std::max(p1, p2), 3.0);
+  EXPECT_GT(std::min(p1, p2), 1.05);  // above the settled share: a dynamic peak on both
+  EXPECT_NEAR(r.metric("hanging_tension_total_kg"), 0.6 + 1.5, 0.05 * 2.1);
+  EXPECT_GT(r.metric("catch_give_m"), 0.0);
+  EXPECT_LT(r.metric("catch_give_m"), 1.5);
 }
 
 TEST(RecoverySim, TheFixedWingHangsInTheNetAfterTheCatch) {

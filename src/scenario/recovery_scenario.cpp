@@ -250,8 +250,25 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   fo.finish();
 
   Section ca = root.child("catch");
-  w.catch_stiffness = ca.number("stiffness", w.catch_stiffness, positive());
-  w.catch_damping = ca.number("damping", w.catch_damping, non_negative());
+  w.catch_model = ca.choice("model", "mesh", {"mesh", "spring"}) == "spring" ? CatchModel::kSpring
+                                                                             : CatchModel::kMesh;
+  if (w.catch_model == CatchModel::kSpring) {
+    w.catch_stiffness = ca.number("stiffness", w.catch_stiffness, positive());
+    w.catch_damping = ca.number("damping", w.catch_damping, non_negative());
+  } else {
+    for (const char* key : {"stiffness", "damping"})
+      if (ca.has(key)) ca.fail(key, "applies to catch.model spring (the default model is mesh)");
+    Section me = ca.child("mesh");
+    NetMeshParams& mp = w.mesh;
+    mp.thread_diameter = me.number("thread_diameter", mp.thread_diameter, positive());
+    mp.thread_modulus = me.number("thread_modulus", mp.thread_modulus, positive());
+    mp.threads = me.number("threads", mp.threads, positive());
+    mp.damping_ratio = me.number("damping_ratio", mp.damping_ratio, non_negative());
+    mp.slack = me.number("slack", mp.slack, non_negative());
+    mp.min_leg = me.number("min_leg", mp.min_leg, positive());
+    mp.bottom_rod_mass = me.number("bottom_rod_mass", mp.bottom_rod_mass, non_negative());
+    me.finish();
+  }
   w.catch_slide_tau = ca.number("slide_tau", w.catch_slide_tau, non_negative());
   ca.finish();
   Section gr = root.child("ground");

@@ -140,15 +140,60 @@ Vec3 RecoveryPlant::fw_velocity() const {
   return fixed_wing_ground_velocity(state_.fw, wind_velocity(model_.wind, state_.wind, state_.t));
 }
 
-Vec3 RecoveryPlant::catch_force(const MbVector& x) const {
+Vec3 RecoveryPlant::catch_force(const MbVector& x, Vec3* torque_net) const {
+  if (torque_net) torque_net->setZero();
   if (!state_.caught) return Vec3::Zero();
   const MultibodyModel& m = model_.mb;
+  const int n = model_.net, fw = model_.fw;
+  const Mat3 R = mb_attitude(m, x, n).toRotationMatrix();
+  const Vec3 pn = mb_position(m, x, n), vn = mb_velocity(m, x, n);
+  const Vec3 wn = mb_body_rate(m, x, n);
+  const Vec3 pf = mb_position(m, x, fw), vf = mb_velocity(m, x, fw);
+  const Vec3& h = state_.catch_point_net;
+  if (model_.catch_model == CatchModel::kSpring) {
+    // The lumped spring-damper from the hook point, {n}.
+    const Vec3 p_att = pn + R * h;
+    const Vec3 v_att = vn + R * wn.cross(h);
+    const Vec3 F = -model_.catch_stiffness * (pf - p_att) - model_.catch_damping * (vf - v_att);
+    if (torque_net) *torque_net = h.cross(R.transpose() * (-F));
+    return F;
+  }
+  // The mesh (Section 8.4.3): four tension-only Kelvin-Voigt legs from the fixed-wing to the
+  // frame's corners ({net}: y = +-width/2 along the rods, z = -+height/2, top and bottom).
+  const NetMeshParams& me = model_.mesh;
+  const double ea = me.leg_ea();
+  const double m_fw = m.bodies[static_cast<std::size_t>(fw)].mass;
+  Vec3 F = Vec3::Zero();
+  for (int j = 0; j < 4; ++j) {
+    const Vec3 c(0.0, (j % 2 == 0 ? -0.5 : 0.5) * model_.net_width,
+                 (j < 2 ? -0.5 : 0.5) * model_.net_height);
+    // Rest length: the unstretched mesh from the hook point to the corner.
+    const double L0 = std::max(me.min_leg, (1.0 + me.slack) * (h - c).norm());
+    const Vec3 pc = pn + R * c;
+    const Vec3 vc = vn + R * wn.cross(c);
+    const Vec3 e = pf - pc;
+    const double l = e.norm();
+    if (l <= L0) continue;  // slack: a net only pulls
+    const Vec3 u = e / l;
+    const double k = ea / L0;
+    const double c_leg = 2.0 * me.damping_ratio * std::sqrt(k * m_fw);
+    double T = std::max(0.0, k * (l - L0) + c_leg * u.dot(vf - vc));
+    // The bottom rod hangs free in the mesh: a bottom leg lifts it rather than pull harder up
+    // than its weight (half per corner).
+    const double up = -u.dot(R.col(2));
+    if (j >= 2 && up > 0.0) T = std::min(T, 0.5 * me.bottom_rod_mass * m.g / up);
+    F -= T * u;
+    if (torque_net) *torque_net += c.cross(R.transpose() * (T * u));
+  }
+  return F;
+}
+
+double RecoveryPlant::catch_stretch(const MbVector& x) const {
+  if (!state_.caught) return 0.0;
+  const MultibodyModel& m = model_.mb;
   const Mat3 R = mb_attitude(m, x, model_.net).toRotationMatrix();
-  const Vec3& r = state_.catch_point_net;
-  const Vec3 p_att = mb_position(m, x, model_.net) + R * r;
-  const Vec3 v_att = mb_velocity(m, x, model_.net) + R * mb_body_rate(m, x, model_.net).cross(r);
-  return -model_.catch_stiffness * (mb_position(m, x, model_.fw) - p_att) -
-         model_.catch_damping * (mb_velocity(m, x, model_.fw) - v_att);
+  return (mb_position(m, x, model_.fw) - mb_position(m, x, model_.net) - R * state_.catch_point_net)
+      .norm();
 }
 
 void RecoveryPlant::loads(double t, const MbVector& x, MbLoads& out) const {
@@ -169,12 +214,12 @@ void RecoveryPlant::loads(double t, const MbVector& x, MbLoads& out) const {
   const int fw = model_.fw;
   if (state_.caught) {
     const Vec3 pf = mb_position(m, x, fw), vf = mb_velocity(m, x, fw);
-    const Vec3 Fc = catch_force(x);
+    Vec3 tau;
+    const Vec3 Fc = catch_force(x, &tau);
     out.force[fw] += Fc + drag_force(model_.fw_drag, W - vf) + ground_force(model_, pf, vf);
-    // The equal and opposite force on the net at the attachment, and its torque ({net}).
-    const Mat3 R = mb_attitude(m, x, n).toRotationMatrix();
+    // The equal and opposite forces on the net, where they act, and their torque ({net}).
     out.force[n] -= Fc;
-    out.torque[n] += state_.catch_point_net.cross(R.transpose() * (-Fc));
+    out.torque[n] += tau;
   } else {
     // Moved by the fixed-wing model; here it just floats (its state is overwritten each step).
     out.force[fw] = Vec3(0, 0, -m.bodies[static_cast<std::size_t>(fw)].mass * m.g);
@@ -336,13 +381,8 @@ std::optional<std::string> RecoveryPlant::advance() {
   // The fixed-wing slides toward the middle of the sagging net (body y: across the width).
   if (state_.caught && model_.catch_slide_tau > 0.0)
     state_.catch_point_net.y() *= std::exp(-dt / model_.catch_slide_tau);
-  if (state_.caught) {
-    const Mat3 R = mb_attitude(m, state_.x, model_.net).toRotationMatrix();
-    const double stretch = (mb_position(m, state_.x, model_.fw) -
-                            mb_position(m, state_.x, model_.net) - R * state_.catch_point_net)
-                               .norm();
-    state_.out.max_stretch = std::max(state_.out.max_stretch, stretch);
-  }
+  if (state_.caught)
+    state_.out.max_stretch = std::max(state_.out.max_stretch, catch_stretch(state_.x));
   if (!state_.x.allFinite())
     return "state became non-finite at t = " + std::to_string(state_.t) + " s";
   return std::nullopt;
@@ -482,7 +522,10 @@ int RecoveryPlant::log_row(double* row) {
     w.put(Vec3(state_.fw.phi, state_.fw.gamma, state_.fw.chi));
   }
   w.put(state_.caught ? 1.0 : 0.0);
-  w.put(model_.catch_stiffness > 0 ? Fc.norm() / model_.catch_stiffness : 0.0);
+  if (model_.catch_model == CatchModel::kSpring)
+    w.put(model_.catch_stiffness > 0 ? Fc.norm() / model_.catch_stiffness : 0.0);
+  else
+    w.put(catch_stretch(state_.x));
   for (std::size_t c = 0; c < 2; ++c) {
     const CableInfo& ci = ws_.cable[c];
     w.put(ci.tension);

@@ -4,9 +4,10 @@
 // model and L1 pattern autopilot, flying on a wandering code-GPS estimate) flies the rectangular
 // pattern and broadcasts its RTK state; wind, ground, the multirotors' load cells and batteries,
 // the radio network, scripted faults (Section 8.4.6), and the catch: detect_net_crossing between
-// consecutive physics steps; on a catch the fixed-wing becomes a point body hanging in the net
-// on a 3-D spring-damper ("the net's give") from the crossing point, with the equal and opposite
-// force (and its torque) on the net. A setpoint with `release` drops the net.
+// consecutive physics steps; on a catch the fixed-wing becomes a point body hooked onto the
+// mesh at the crossing point and held by four tension-only nylon mesh legs to the net's corners
+// (NetMeshParams; or the earlier lumped spring-damper), with the equal and opposite forces (and
+// their torque) on the net. A setpoint with `release` drops the net.
 //
 // The multirotors' on-board software (coordinator, supervisor, failsafes, formation) is the
 // net_recovery controller (control/net_recovery_controller.hpp) in each vehicle's agent, stepped
@@ -58,6 +59,31 @@ struct RecoveryFault {
   std::array<int, 2> pair{-1, -1};  // link: the two radio nodes cut (-1: by `vehicle`)
 };
 
+// The catch's force law (catch.model).
+enum class CatchModel { kMesh, kSpring };
+
+// The net's mesh as built (Section 8.4.3): nylon threads "at the thickness of a regular
+// fishing-line", < 40 g for 5 x 3 m. Once the hooks latch at the crossing point, four mesh legs
+// run from the hook point to the frame's corners (the load path of a point load on a net held
+// at its corners by rods); each leg is `threads` threads in parallel, tension-only, elastic
+// (Kelvin-Voigt: stiffness E A n / L0, viscous damping at `damping_ratio` of the fixed-wing's
+// mass on that stiffness), with rest length L0 = (1 + slack) x the in-plane distance from the
+// hook point to the corner (at least `min_leg`, one mesh cell).
+struct NetMeshParams {
+  double thread_diameter = 0.3e-3;  // m (regular fishing line)
+  double thread_modulus = 2.5e9;    // Pa (nylon 6 monofilament, Young's modulus)
+  double threads = 4.0;             // threads per leg at the hooks
+  double damping_ratio = 0.05;      // per leg (nylon's loss factor ~0.1)
+  double slack = 0.0;               // fraction of L0: 0 = the rods stretch the mesh out
+  double min_leg = 0.06;            // m (one mesh cell)
+  double bottom_rod_mass = 0.28;    // kg: the bottom rod, free in the mesh
+  // E A n (N): the leg's axial stiffness times its length.
+  double leg_ea() const {
+    return thread_modulus * threads * 0.25 * 3.14159265358979323846 * thread_diameter *
+           thread_diameter;
+  }
+};
+
 struct RecoverySimModel {
   // Bodies uav1, uav2 (rigid), net (rigid), fw (point; moved by the fixed-wing model until the
   // catch); cables 0, 1: uav k -> net top corner k (rigid).
@@ -105,9 +131,14 @@ struct RecoverySimModel {
   BatteryParams battery;
   std::array<double, 2> battery_soc0{1.0, 1.0};
 
-  // Catch and ground.
-  double catch_stiffness = 25.0;  // N/m
-  double catch_damping = 5.0;     // N s/m
+  // Catch and ground. The catch as built (Section 8.4.3, catch.model mesh): the hooks latch onto
+  // the nylon mesh at the crossing point, and the mesh carries the fixed-wing to the corners of
+  // the net's frame (the top rod's ends on the cables, the bottom rod's ends), which the rods
+  // hold apart. catch.model spring: the earlier lumped 3-D spring-damper from the crossing point.
+  CatchModel catch_model = CatchModel::kMesh;
+  NetMeshParams mesh;
+  double catch_stiffness = 25.0;  // N/m (spring)
+  double catch_damping = 5.0;     // N s/m (spring)
   // The caught fixed-wing slides across the sagging net toward its middle (the lowest point):
   // the attachment's across-net coordinate relaxes to 0 with this time constant (s); 0 = stays.
   double catch_slide_tau = 1.0;
@@ -134,7 +165,7 @@ struct RecoveryOutcome {
   double catch_net_along = 0.0;         // m, net centre's x_p at the catch
   double first_crossing_centre = -1.0;  // m, centre distance of the first crossing (catch/miss)
   double last_miss_centre = -1.0;       // m
-  double max_stretch = 0.0;  // m, largest spring stretch after the catch (the net's give)
+  double max_stretch = 0.0;  // m, largest displacement from the hook point (the net's give)
   double fault_time = -1.0;  // s, first injected fault
   const char* fault_what = "";
   AbortReason abort = AbortReason::kNone;
@@ -195,8 +226,11 @@ class RecoveryPlant {
   NetRectangle net_rectangle(const MbVector& x) const;
   Vec3 fw_position() const;
   Vec3 fw_velocity() const;
-  // Spring-damper force on the fixed-wing from the net (zero before the catch), at x.
-  Vec3 catch_force(const MbVector& x) const;
+  // Force on the fixed-wing from the net (zero before the catch), at x, and (when asked) the
+  // torque about the net's centre, {net}, of the equal and opposite forces on the net.
+  Vec3 catch_force(const MbVector& x, Vec3* torque_net = nullptr) const;
+  // The fixed-wing's displacement from its hook point on the net (m, zero before the catch).
+  double catch_stretch(const MbVector& x) const;
 
   // Plant contract.
   int vehicles() const { return 2; }
