@@ -226,6 +226,31 @@ TEST(NavRaw, ReturnsLatestSampleAsIs) {
   EXPECT_EQ(e.fix, GnssFix::kFloat);
 }
 
+// The 2016 on-board code's latency handling: the late sample carried forward with its own
+// velocity, p + (t - t_meas) v, timed now; the velocity stays the sample's.
+TEST(NavExtrapolate, CarriesTheLatestSampleForwardWithItsVelocity) {
+  NavParams np;
+  np.mode = NavMode::kExtrapolate;
+  Navigation nav;
+  nav.init(np, Vec3::Zero(), Vec3::Zero());
+  EXPECT_FALSE(nav.estimate(0.0).valid);
+  GnssSample s;
+  s.t_meas = 1.3;
+  s.fix = GnssFix::kFix;
+  s.p = Vec3(1, 2, 3);
+  s.v = Vec3(-1, 0.5, 2);
+  nav.imu(1.4, Vec3(0, 0, -9.81), Mat3::Identity());  // ignored
+  nav.gnss(s);
+  const NavEstimate e = nav.estimate(1.5);
+  EXPECT_TRUE(e.valid);
+  EXPECT_DOUBLE_EQ(e.t, 1.5);
+  EXPECT_NEAR((e.p - Vec3(1 - 0.2, 2 + 0.1, 3 + 0.4)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(e.v, s.v);
+  EXPECT_EQ(e.fix, GnssFix::kFix);
+  // Never carried backward.
+  EXPECT_EQ(nav.estimate(1.2).p, s.p);
+}
+
 // A sample older than the history is ignored; one inside it is applied at its t_meas.
 TEST(NavFused, StaleSamplesIgnored) {
   NavParams np;

@@ -192,6 +192,54 @@ TEST(RecoverySim, TheCatchAsBuiltAgainstFigure818) {
   EXPECT_LT(r.metric("catch_give_m"), 1.5);
 }
 
+// Issue 14.6: the net's weak point. The nominal catch crosses dy metres inside a free side edge;
+// with catch.edge_margin just above dy only the wing meets the mesh and the fixed-wing flies on
+// (a miss, "wing_only" in the sweep), just below it the hooks latch as before.
+TEST(RecoverySim, TheNetsFreeSideEdgeDoesNotHold) {
+  const Ran base = run("ch8_recovery");
+  ASSERT_EQ(base.metric("caught_count"), 1);
+  const auto sc0 = scenario::load_scenario(scen("ch8_recovery"), {});
+  RecoverySim sim0(sc0.recovery, sc0.seed);
+  while (!sim0.done() && !sim0.state().caught) ASSERT_FALSE(sim0.step().has_value());
+  const double dy = 2.5 - std::abs(sim0.state().out.catch_hit.hit.x());
+  std::printf("[measured] ch8_recovery crosses %.3f m inside the side edge\n", dy);
+  ASSERT_GT(dy, 0.05);
+  for (const double margin : {dy + 0.01, dy - 0.01}) {
+    auto sc = scenario::load_scenario(scen("ch8_recovery"),
+                                      {"catch.edge_margin=" + std::to_string(margin)});
+    io::RunOptions opt;
+    opt.write_files = false;
+    const auto res = io::run_scenario(sc, opt);
+    ASSERT_TRUE(res.ok) << res.error;
+    const bool weak = margin > dy;
+    EXPECT_EQ(res.metrics.at("caught_count"), weak ? 0 : 1) << margin;
+    EXPECT_EQ(res.metrics.at("weak_point_miss_count"), weak ? 1 : 0) << margin;
+    if (weak) {
+      EXPECT_EQ(res.metrics.at("miss_count"), 1);
+      EXPECT_LT(res.metrics.at("miss_beside_m"), 0.0);  // it crossed inside the net's width
+      io::SweepRun r;
+      r.ok = true;
+      r.abort_reason = res.abort_reason;
+      EXPECT_EQ(io::sweep_failure(r, res.metrics), "wing_only");
+    }
+  }
+}
+
+// Issue 14.6: the field trial's sweep, its breakdown adding up to its runs.
+TEST(RecoverySim, FieldTrialSweepBreakdownAddsUp) {
+  io::SweepOptions o;
+  o.seeds = 12;
+  o.jobs = 2;
+  const io::SweepResult r = io::run_sweep(scen("ch8_field"), {}, o);
+  int total = 0;
+  for (const auto& [cause, n] : r.failures) total += n;
+  std::printf("[measured] ch8_field, 12 seeds: %d successes\n", r.successes);
+  EXPECT_EQ(total, 12);
+  EXPECT_EQ(r.failures.count("none") ? r.failures.at("none") : 0, r.successes);
+  EXPECT_EQ(r.failures.count("error"), 0u);
+  for (const io::SweepRun& x : r.runs) EXPECT_EQ(x.success, x.failure == "none") << x.seed;
+}
+
 TEST(RecoverySim, TheFixedWingHangsInTheNetAfterTheCatch) {
   // The catch spring acts on the net and the fixed-wing only, equal and opposite (the
   // multirotors feel it through the cables: check-run --newton in cli_test.sh).

@@ -49,6 +49,7 @@ void expect_same_run(const io::SweepRun& a, const io::SweepRun& b, bool with_wal
   EXPECT_TRUE(same(a.catch_edge_distance_m, b.catch_edge_distance_m)) << a.seed;
   EXPECT_EQ(a.abort_reason, b.abort_reason) << a.seed;
   EXPECT_EQ(a.defect, b.defect) << a.seed;
+  EXPECT_EQ(a.failure, b.failure) << a.seed;
   EXPECT_TRUE(same(a.ref_along_step_max_m, b.ref_along_step_max_m)) << a.seed;
   EXPECT_TRUE(same(a.mission_along_speed_max_mps, b.mission_along_speed_max_mps)) << a.seed;
   EXPECT_TRUE(same(a.start_lead_s, b.start_lead_s)) << a.seed;
@@ -165,6 +166,7 @@ TEST(SweepShard, PerRunJsonRoundTripIsExact) {
   runs[3].crossing_centre_distance_m = 0.0;
   runs[3].catch_edge_distance_m = 0.0;
   runs[3].abort_reason = "weight";
+  runs[3].failure = "failsafe";
   runs[3].defect = "reference_jump";  // and its reference stepped (issue 14.1)
   runs[3].ref_along_step_max_m = 4.8125;
   runs[3].mission_along_speed_max_mps = 16.0625;
@@ -192,6 +194,13 @@ TEST(SweepShard, PerRunJsonRoundTripIsExact) {
   EXPECT_EQ(o.defect, "none");
   EXPECT_TRUE(o.success);
   EXPECT_EQ(o.ref_along_step_max_m, 0.0);
+  // One written before the failure field (issue 14.6) derives it from what it has.
+  for (const auto& [x, want] : {std::pair{&runs[0], "none"}, std::pair{&runs[1], "failsafe"},
+                                std::pair{&runs[2], "error"}, std::pair{&runs[3], "failsafe"}}) {
+    nlohmann::json e = io::sweep_run_json(*x);
+    e.erase("failure");
+    EXPECT_EQ(io::sweep_run_from_json(e).failure, want) << x->seed;
+  }
   // A whole sweep.json reads back to the same text.
   io::SweepResult r = fake_shard(2, 3, 10);
   r.runs.push_back(runs[2]);
@@ -337,6 +346,41 @@ TEST(SweepShard, DefectFromTheReferenceMetrics) {
   EXPECT_EQ(io::sweep_defect({{"ref_along_jump_m", 1e-5}}), "reference_jump");
   EXPECT_EQ(io::sweep_defect({{"mission_along_speed_max_mps", 8.01}, {"along_v_max_mps", 8.0}}),
             "speed_breach");
+}
+
+// Issue 14.6: why a run failed, first cause first, and the sweep's breakdown adds up.
+TEST(SweepShard, FailureCausesFirstCauseFirst) {
+  io::SweepRun run;
+  run.ok = true;
+  run.caught = true;
+  EXPECT_EQ(io::sweep_failure(run, {}), "none");
+  run.caught = false;
+  EXPECT_EQ(io::sweep_failure(run, {}), "miss_distance");  // no crossing at all
+  EXPECT_EQ(io::sweep_failure(run, {{"miss_beside_m", -0.3}, {"miss_over_under_m", 0.2}}),
+            "miss_distance");  // over or under the net
+  EXPECT_EQ(io::sweep_failure(run, {{"miss_beside_m", 0.4}}), "beside");
+  EXPECT_EQ(io::sweep_failure(run, {{"miss_beside_m", -0.2}, {"weak_point_miss_count", 1}}),
+            "wing_only");
+  run.defect = "speed_breach";
+  EXPECT_EQ(io::sweep_failure(run, {{"weak_point_miss_count", 1}}), "speed_breach");
+  run.caught = true;
+  EXPECT_EQ(io::sweep_failure(run, {}), "speed_breach");  // caught, but the reference breached
+  run.abort_reason = "link";
+  EXPECT_EQ(io::sweep_failure(run, {}), "failsafe");
+  run.ok = false;
+  EXPECT_EQ(io::sweep_failure(run, {}), "error");
+  io::SweepResult r;
+  r.runs.resize(7);
+  const char* causes[] = {"none", "none", "wing_only", "failsafe", "none", "beside", "wing_only"};
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    r.runs[i].failure = causes[i];
+    r.runs[i].success = r.runs[i].failure == "none";
+  }
+  io::tally(r);
+  EXPECT_EQ(r.failures, (std::map<std::string, int>{
+                            {"none", 3}, {"wing_only", 2}, {"failsafe", 1}, {"beside", 1}}));
+  EXPECT_EQ(r.failures.at("none"), r.successes);
+  EXPECT_EQ(nlohmann::json::parse(io::sweep_json(r)).at("failures").at("wing_only"), 2);
 }
 
 TEST(SweepShard, ADefectIsNotASuccess) {

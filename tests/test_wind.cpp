@@ -55,3 +55,52 @@ TEST(Wind, SameSeedSameTurbulence) {
   EXPECT_EQ(a.turbulence, b.turbulence);
   EXPECT_NE(a.turbulence, c.turbulence);
 }
+
+// Seeded gusts (issue 14.6): the same seed gives the same gusts, another seed others; they come
+// at the given rate (Poisson: 400 s at 0.1 / s, 40 expected, within 4 sigma); each is a 1-cosine
+// within its bounds; and they leave the turbulence's random sequence untouched.
+TEST(Wind, SeededGustsAreDeterministicBoundedAndApart) {
+  WindParams w;
+  w.dryden.enabled = true;
+  w.dryden.sigma = Eigen::Vector3d(1, 1, 1);
+  WindParams plain = w;
+  w.random_gusts.rate = 0.1;
+  w.random_gusts.amplitude = Eigen::Vector3d(2.0, 1.0, 0.5);
+  w.random_gusts.duration_min = 1.0;
+  w.random_gusts.duration_max = 3.0;
+  w.random_gusts.start = 10.0;
+  w.random_gusts.until = 410.0;
+  WindState a, b, c, d;
+  wind_init(w, a, 7);
+  wind_init(w, b, 7);
+  wind_init(w, c, 8);
+  wind_init(plain, d, 7);
+  ASSERT_EQ(a.n_random_gusts, b.n_random_gusts);
+  EXPECT_NEAR(a.n_random_gusts, 40.0, 4.0 * std::sqrt(40.0));
+  EXPECT_LT(a.n_random_gusts, kMaxRandomGusts);
+  EXPECT_EQ(d.n_random_gusts, 0);
+  for (int i = 0; i < a.n_random_gusts; ++i) {
+    const GustParams& g = a.random_gusts[static_cast<std::size_t>(i)];
+    EXPECT_EQ(g.start, b.random_gusts[static_cast<std::size_t>(i)].start);
+    EXPECT_GE(g.start, 10.0);
+    EXPECT_LT(g.start, 410.0);
+    EXPECT_GE(g.duration, 1.0);
+    EXPECT_LE(g.duration, 3.0);
+    for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(g.amplitude(k)), w.random_gusts.amplitude(k));
+  }
+  EXPECT_NE(a.random_gusts[0].start, c.random_gusts[0].start);
+  // Nothing before the window; a lone gust peaks at its amplitude in its middle.
+  EXPECT_EQ(random_gust_velocity(a, 9.99).norm(), 0.0);
+  WindState one;
+  one.n_random_gusts = 1;
+  one.random_gusts[0] = {5.0, 2.0, Eigen::Vector3d(1.5, -1.0, 0.25)};
+  EXPECT_LT((random_gust_velocity(one, 6.0) - Eigen::Vector3d(1.5, -1.0, 0.25)).norm(), 1e-12);
+  EXPECT_EQ(random_gust_velocity(one, 7.01).norm(), 0.0);
+  EXPECT_EQ(wind_velocity(plain, one, 6.0), random_gust_velocity(one, 6.0) + one.turbulence);
+  // The turbulence is the same with and without the seeded gusts.
+  for (int i = 0; i < 1000; ++i) {
+    wind_advance(w, a, 0.01);
+    wind_advance(plain, d, 0.01);
+  }
+  EXPECT_EQ(a.turbulence, d.turbulence);
+}

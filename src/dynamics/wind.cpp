@@ -47,9 +47,43 @@ double stationary_output(double sigma, double tau, const Eigen::Vector2d& x) {
 
 }  // namespace
 
+namespace {
+
+// Adds the 1-cosine gust (0 at its start and end, `amplitude` at its middle) while it blows.
+void add_gust(Eigen::Vector3d& v, const GustParams& g, double t) {
+  const double tau = t - g.start;
+  if (tau > 0.0 && tau < g.duration)
+    v += 0.5 * g.amplitude * (1.0 - std::cos(2.0 * std::numbers::pi * tau / g.duration));
+}
+
+void draw_random_gusts(const RandomGustParams& p, WindState& s, std::uint64_t seed) {
+  if (p.rate <= 0.0) return;
+  std::mt19937_64 g(seed ^ 0xA5A5F00DCAFEBEEFULL);
+  std::exponential_distribution<double> gap(p.rate);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double t = p.start + gap(g);
+  while (t < p.until && s.n_random_gusts < kMaxRandomGusts) {
+    GustParams& x = s.random_gusts[static_cast<std::size_t>(s.n_random_gusts++)];
+    x.start = t;
+    x.duration = p.duration_min + (p.duration_max - p.duration_min) * u01(g);
+    for (int i = 0; i < 3; ++i) x.amplitude(i) = p.amplitude(i) * (2.0 * u01(g) - 1.0);
+    t += gap(g);
+  }
+}
+
+}  // namespace
+
+Eigen::Vector3d random_gust_velocity(const WindState& s, double t) {
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (int i = 0; i < s.n_random_gusts; ++i)
+    add_gust(v, s.random_gusts[static_cast<std::size_t>(i)], t);
+  return v;
+}
+
 void wind_init(const WindParams& w, WindState& s, std::uint64_t seed) {
   s = WindState{};
   s.rng.seed(seed);
+  draw_random_gusts(w.random_gusts, s, seed);
   if (!w.dryden.enabled) return;
   // Start from the stationary distribution: run the filters for ten time constants.
   const double V = std::max(w.dryden.airspeed, 0.1);
@@ -77,11 +111,7 @@ void wind_advance(const WindParams& w, WindState& s, double dt) {
 
 Eigen::Vector3d gust_velocity(const WindParams& w, double t) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  for (const GustParams& g : w.gusts) {
-    const double tau = t - g.start;
-    if (tau > 0.0 && tau < g.duration)
-      v += 0.5 * g.amplitude * (1.0 - std::cos(2.0 * std::numbers::pi * tau / g.duration));
-  }
+  for (const GustParams& g : w.gusts) add_gust(v, g, t);
   return v;
 }
 

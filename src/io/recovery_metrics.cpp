@@ -18,7 +18,14 @@ Metrics recovery_metrics(const Series& s, const RecoverySim& sim) {
   r["caught_count"] = o.catches;
   r["miss_count"] = o.misses;
   if (o.first_crossing_centre >= 0) r["crossing_centre_distance_m"] = o.first_crossing_centre;
-  if (o.last_miss_centre >= 0) r["miss_distance_m"] = o.last_miss_centre;
+  if (o.last_miss_centre >= 0) {
+    r["miss_distance_m"] = o.last_miss_centre;
+    // Where the last miss passed: beside the net (> 0: beyond a side edge) and over or under
+    // it (> 0: beyond the top or bottom edge), m.
+    r["miss_beside_m"] = std::abs(o.last_miss_hit.x()) - 0.5 * m.net_width;
+    r["miss_over_under_m"] = std::abs(o.last_miss_hit.y()) - 0.5 * m.net_height;
+  }
+  if (m.catch_edge_margin > 0.0) r["weak_point_miss_count"] = o.weak_point_misses;
   if (o.catches > 0) {
     r["catch_time_s"] = o.catch_time;
     r["catch_edge_distance_m"] = o.catch_hit.edge_distance;

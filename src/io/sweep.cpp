@@ -87,6 +87,20 @@ bool sweep_run_success(const SweepRun& run) {
   return run.ok && run.caught && run.abort_reason == "none" && run.defect == "none";
 }
 
+std::string sweep_failure(const SweepRun& run, const Metrics& m) {
+  const auto get = [&](const char* k, double def) {
+    const auto it = m.find(k);
+    return it == m.end() ? def : it->second;
+  };
+  if (!run.ok) return "error";
+  if (run.abort_reason != "none") return "failsafe";
+  if (run.defect != "none") return run.defect;
+  if (run.caught) return "none";
+  if (get("weak_point_miss_count", 0.0) > 0.0) return "wing_only";
+  if (get("miss_beside_m", -1.0) > 0.0) return "beside";
+  return "miss_distance";
+}
+
 SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>& overrides,
                         std::uint64_t seed, bool keep_run, const std::string& out_dir) {
   SweepRun run;
@@ -122,9 +136,11 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
     run.uav1_peak_tension_n = get("uav1_peak_tension_n", 0.0);
     run.uav2_peak_tension_n = get("uav2_peak_tension_n", 0.0);
     run.catch_edge_distance_m = get("catch_edge_distance_m", 0.0);
+    run.failure = sweep_failure(run, rr.metrics);
   } catch (const std::exception& e) {
     run.ok = false;
     run.error = e.what();
+    run.failure = "error";
   }
   return run;
 }
@@ -132,7 +148,11 @@ SweepRun run_sweep_seed(const std::string& file, const std::vector<std::string>&
 void tally(SweepResult& r) {
   const int n = static_cast<int>(r.runs.size());
   r.successes = 0;
-  for (const SweepRun& x : r.runs) r.successes += x.success ? 1 : 0;
+  r.failures.clear();
+  for (const SweepRun& x : r.runs) {
+    r.successes += x.success ? 1 : 0;
+    ++r.failures[x.failure];
+  }
   r.success_rate = n > 0 ? static_cast<double>(r.successes) / n : 0.0;
   std::tie(r.wilson_low, r.wilson_high) = wilson_interval(r.successes, n);
 }
@@ -423,6 +443,7 @@ json sweep_run_json(const SweepRun& x) {
       {"uav2_peak_tension_n", x.uav2_peak_tension_n},
       {"abort_reason", x.abort_reason},
       {"defect", x.defect},
+      {"failure", x.failure},
       {"ref_along_step_max_m", x.ref_along_step_max_m},
       {"mission_along_speed_max_mps", x.mission_along_speed_max_mps},
       {"start_lead_s", std::isfinite(x.start_lead_s) ? json(x.start_lead_s) : json(nullptr)},
@@ -451,6 +472,11 @@ SweepRun sweep_run_from_json(const json& j) {
   x.abort_reason = j.at("abort_reason").get<std::string>();
   // Journals written before issue 14.1 have no defect fields.
   if (const auto it = j.find("defect"); it != j.end()) x.defect = it->get<std::string>();
+  // Journals written before issue 14.6 have no failure: derived from what they have.
+  if (const auto it = j.find("failure"); it != j.end())
+    x.failure = it->get<std::string>();
+  else
+    x.failure = sweep_failure(x, {});
   if (const auto it = j.find("ref_along_step_max_m"); it != j.end())
     x.ref_along_step_max_m = number_or(*it, 0.0);
   if (const auto it = j.find("mission_along_speed_max_mps"); it != j.end())
@@ -473,6 +499,7 @@ json sweep_json_object(const SweepResult& r) {
   j["success_rate_ci95"] = {r.wilson_low, r.wilson_high};
   j["interval"] = "Wilson score, 95 %";
   j["success"] = "caught, no abort and no defect";
+  j["failures"] = r.failures;
   j["jobs"] = r.jobs;
   j["wall_time_s"] = r.wall_time_s;
   j["overrides"] = r.overrides;

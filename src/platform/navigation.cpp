@@ -165,12 +165,17 @@ void Navigation::gnss(const GnssSample& s) {
 NavEstimate Navigation::estimate(double t) const {
   NavEstimate out;
   out.fix = last_gnss_.fix;
-  if (p_.mode == NavMode::kRaw) {
+  if (p_.mode == NavMode::kRaw || p_.mode == NavMode::kExtrapolate) {
     out.valid = have_gnss_;
     if (have_gnss_) {
       out.t = last_gnss_.t_meas;
       out.p = last_gnss_.p;
       out.v = last_gnss_.v;
+      // Carried forward to now with the sample's own velocity.
+      if (p_.mode == NavMode::kExtrapolate) {
+        out.p += std::max(t - last_gnss_.t_meas, 0.0) * last_gnss_.v;
+        out.t = std::max(t, last_gnss_.t_meas);
+      }
     } else {
       out.p = x0_.segment<3>(0);
       out.v = x0_.segment<3>(3);

@@ -94,10 +94,13 @@ void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt, bool wi
   p.attitude_gain = tm.number("attitude_gain", p.attitude_gain, in_range(0.0, 1.0));
   tm.finish();
   Section nv = s.child("nav");
-  p.nav.mode =
-      nv.choice("mode", p.nav.mode == NavMode::kRaw ? "raw" : "fused", {"raw", "fused"}) == "raw"
-          ? NavMode::kRaw
-          : NavMode::kFused;
+  const char* mode_now = p.nav.mode == NavMode::kRaw           ? "raw"
+                         : p.nav.mode == NavMode::kExtrapolate ? "extrapolate"
+                                                               : "fused";
+  const std::string mode = nv.choice("mode", mode_now, {"raw", "extrapolate", "fused"});
+  p.nav.mode = mode == "raw"           ? NavMode::kRaw
+               : mode == "extrapolate" ? NavMode::kExtrapolate
+                                       : NavMode::kFused;
   p.nav.estimate_bias = nv.boolean("estimate_bias", p.nav.estimate_bias);
   p.nav.accel_extra = nv.number("accel_extra", p.nav.accel_extra, non_negative());
   p.nav.history =

@@ -270,6 +270,10 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
     me.finish();
   }
   w.catch_slide_tau = ca.number("slide_tau", w.catch_slide_tau, non_negative());
+  w.catch_edge_margin = ca.number("edge_margin", w.catch_edge_margin, non_negative());
+  if (w.catch_edge_margin >= 0.5 * w.net_width)
+    ca.fail("edge_margin",
+            fmt::format("leaves no part of the {} m wide net that can catch", num(w.net_width)));
   ca.finish();
   Section gr = root.child("ground");
   w.ground_z = gr.number("z", 0.0);

@@ -52,6 +52,17 @@ void read_wind(Section s, WindParams& w) {
     g.finish();
     w.gusts.push_back(gp);
   }
+  Section rg = s.child("random_gusts");
+  RandomGustParams& r = w.random_gusts;
+  r.rate = rg.number("rate", r.rate, non_negative());
+  r.amplitude = rg.vec3("amplitude", r.amplitude, non_negative());
+  r.duration_min = rg.number("duration_min", r.duration_min, positive());
+  r.duration_max = rg.number("duration_max", r.duration_max, positive());
+  if (r.duration_max < r.duration_min)
+    rg.fail("duration_max", fmt::format("must be at least duration_min ({})", num(r.duration_min)));
+  r.start = rg.number("start", r.start, non_negative());
+  r.until = rg.number("until", r.until, positive());
+  rg.finish();
   Section d = s.child("dryden");
   w.dryden.enabled = d.boolean("enabled", false);
   w.dryden.sigma = d.vec3("sigma", w.dryden.sigma, non_negative());

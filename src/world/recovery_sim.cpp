@@ -401,7 +401,11 @@ void RecoveryPlant::detect_crossing() {
   const NetRectangle now = net_rectangle(state_.x);
   const Vec3 q1 = fw_position();
   if (!state_.caught) {
-    const CatchResult c = detect_net_crossing(state_.net_prev, now, state_.fw_prev, q1);
+    CatchResult c = detect_net_crossing(state_.net_prev, now, state_.fw_prev, q1);
+    // At a free side edge only the wing meets (loose) mesh: the nose hooks do not latch.
+    const bool weak_point = c.outcome == CatchOutcome::kCatch && model_.catch_edge_margin > 0.0 &&
+                            0.5 * model_.net_width - std::abs(c.hit.x()) < model_.catch_edge_margin;
+    if (weak_point) c.outcome = CatchOutcome::kMiss;
     if (c.outcome != CatchOutcome::kNone && c.centre_distance <= model_.crossing_gate) {
       RecoveryOutcome& o = state_.out;
       if (o.first_crossing_centre < 0) o.first_crossing_centre = c.centre_distance;
@@ -423,7 +427,13 @@ void RecoveryPlant::detect_crossing() {
       } else if (!state_.released) {  // a dropped net passed by is no recovery attempt
         ++o.misses;
         o.last_miss_centre = c.centre_distance;
-        add_event("miss", "fixed-wing passed outside the net", c.centre_distance);
+        o.last_miss_hit = c.hit;
+        if (weak_point) {
+          ++o.weak_point_misses;
+          add_event("miss", "only the wing touched the net (free side edge)", c.centre_distance);
+        } else {
+          add_event("miss", "fixed-wing passed outside the net", c.centre_distance);
+        }
       }
     }
   }

@@ -40,6 +40,11 @@ struct SweepRun {
   double uav1_peak_tension_n = 0.0, uav2_peak_tension_n = 0.0;
   double catch_edge_distance_m = 0.0;
   std::string abort_reason = "none";
+  // Why the run is not a success (sweep_failure): "none", "error", "failsafe" (abort_reason
+  // says which), "reference_jump" / "speed_breach" (the defect), "wing_only" (the nose crossed
+  // at the net's free side edge: issue 14.6's weak point), "beside" (passed beside the net),
+  // "miss_distance" (over or under it, or no crossing). Old journals: derived from the rest.
+  std::string failure = "none";
   double wall_time_s = 0.0;
   int interrupted = 0;  // the run was cut by this signal (io/interrupt.hpp): not a result
 };
@@ -78,7 +83,8 @@ struct SweepResult {
   int interrupted = 0;  // the signal
   std::string file;
   bool keep_runs = false;
-  int resumed = 0;  // runs taken from the interrupted sweep (not run again)
+  int resumed = 0;                      // runs taken from the interrupted sweep (not run again)
+  std::map<std::string, int> failures;  // SweepRun::failure -> runs (success: "none")
 };
 
 // What `slung sweep --resume DIR` needs: the sweep as it was asked for and the runs it finished.
@@ -137,6 +143,11 @@ std::string sweep_defect(const std::map<std::string, double>& metrics);
 // Whether a run counts as a success in the sweep's rate: it ran to the end (ok), the fixed-wing
 // was caught, nothing aborted and the reference had no defect (issue 14.1).
 bool sweep_run_success(const SweepRun& run);
+
+// Why a run failed (SweepRun::failure), first cause first: an error, a failsafe abort, a
+// reference defect, then, without a catch, where the last crossing went (metrics
+// weak_point_miss_count, miss_beside_m; absent: "miss_distance"). "none" for a success.
+std::string sweep_failure(const SweepRun& run, const std::map<std::string, double>& metrics);
 
 // One per_run entry of sweep.json, and back: sweep_run_from_json(sweep_run_json(x)) == x (a null
 // miss_distance_m / catch_edge_distance_m reads back as -1 / 0, a null tension or time as NaN).

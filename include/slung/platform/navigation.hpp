@@ -4,6 +4,8 @@
 //
 // Modes:
 //  - kRaw:   the latest GNSS sample as is (position and velocity at its t_meas, i.e. late).
+//  - kExtrapolate: the latest GNSS sample carried forward to now with its own velocity,
+//            p + (t - t_meas) v: the 2016 on-board code's handling of the RTK latency.
 //  - kFused: a linear Kalman filter on x = [p {n} (m), v {n} (m/s), b_a {b} (m/s^2)],
 //            propagated at the IMU rate with the specific force rotated by a given attitude
 //            (telemetry or truth) plus gravity, and corrected by the delayed GNSS samples:
@@ -27,7 +29,7 @@ namespace slung {
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
-enum class NavMode : std::uint8_t { kRaw, kFused };
+enum class NavMode : std::uint8_t { kRaw, kFused, kExtrapolate };
 
 struct NavParams {
   NavMode mode = NavMode::kFused;

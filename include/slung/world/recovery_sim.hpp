@@ -114,6 +114,11 @@ struct RecoverySimModel {
   VirtualRunway runway;
   ImpactGate gate;
   double crossing_gate = 30.0;  // m, plane crossings farther from the net centre are ignored
+  // The net's weak point (Section 8.5: "a structural weak point in the net caused only the wing
+  // to make contact"): the mesh has rods at its top and bottom only, so a fixed-wing whose nose
+  // crosses within this distance (m) of a free side edge meets only loose mesh with its wing;
+  // its nose hooks do not latch and it flies on (a miss). 0 = every crossing inside latches.
+  double catch_edge_margin = 0.0;
   // The team coordinator's along-track speed limit (m/s) and period (s), for the metrics that
   // check its reference (ref.along never steps, |ref.v| along the runway within v_max).
   double along_v_max = 8.0;
@@ -165,6 +170,8 @@ struct RecoveryOutcome {
   double catch_net_along = 0.0;         // m, net centre's x_p at the catch
   double first_crossing_centre = -1.0;  // m, centre distance of the first crossing (catch/miss)
   double last_miss_centre = -1.0;       // m
+  Vec2 last_miss_hit = Vec2::Zero();    // m, the last miss's crossing in net coordinates (y, z)
+  int weak_point_misses = 0;            // crossings inside the net at its free side edge
   double max_stretch = 0.0;  // m, largest displacement from the hook point (the net's give)
   double fault_time = -1.0;  // s, first injected fault
   const char* fault_what = "";
