@@ -59,6 +59,9 @@ sl() {
   RC=$?
 }
 lines() { awk 'END { print NR }' "$1"; }
+# Lines of a stderr file but the sweep's occasional progress line ("sweep: D/N runs", every 10 s
+# when stderr is not a terminal: a slow build, such as the sanitizers', prints some).
+errlines() { awk '!/^sweep: [0-9]+\/[0-9]+ runs$/ { n++ } END { print n + 0 }' "$1"; }
 # The first 400 characters of a file, on one line (for messages).
 show() { head -c 400 "$1" | tr '\n' '|'; }
 code_says() {
@@ -87,7 +90,7 @@ tmps() { find "$1" -name '*.tmp*' 2> /dev/null | tr '\n' ' '; }
 write_failure() {
   local what=$1 d=$2 o=$3 re=$4 kind=$5
   ck "$what: exit 1" "$(code_says "$RC"), expected 1; stderr: $(show "$o.err")" [ "$RC" -eq 1 ]
-  ck "$what: one line on stderr" "$(lines "$o.err") lines: $(show "$o.err")" [ "$(lines "$o.err")" -eq 1 ]
+  ck "$what: one line on stderr" "$(errlines "$o.err") lines: $(show "$o.err")" [ "$(errlines "$o.err")" -eq 1 ]
   ck "$what: stderr names the file" "expected 'cannot write ...($re)...', got: $(show "$o.err")" \
     grep -Eq "cannot write .*($re)" "$o.err"
   ck "$what: no 'wrote' on stdout" "stdout: $(show "$o.out")" bash -c "! grep -q wrote '$o.out'"
@@ -569,7 +572,7 @@ for allowed in 1 0; do
     sweep ch8_recovery --seeds $NSUB --jobs 4 --out "$T"
   injected "$what" "$flog"
   ck "$what: exit 1" "$(code_says $RC); stderr: $(show "$o.err")" [ "$RC" -eq 1 ]
-  ck "$what: one line on stderr" "$(lines "$o.err") lines: $(show "$o.err")" [ "$(lines "$o.err")" -eq 1 ]
+  ck "$what: one line on stderr" "$(errlines "$o.err") lines: $(show "$o.err")" [ "$(errlines "$o.err")" -eq 1 ]
   ck "$what: stderr says a worker thread could not be started" "$(show "$o.err")" \
     grep -Eiq "(cannot|could not|can't|failed to|unable to) (start|create).*thread|thread.*(could not|cannot) be (started|created)" "$o.err"
   ck "$what: no 'wrote' on stdout" "$(show "$o.out")" bash -c "! grep -q wrote '$o.out'"
