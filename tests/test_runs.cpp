@@ -157,28 +157,62 @@ TEST(Ch7Runs, Design2ConvergesInTransit) {
   EXPECT_LT(tv.at("link_error_max_last10s_m"), 0.05);
 }
 
-// Section 7.7: the field scenarios fly their missions; mean link error per link (Table 7.1) is
-// printed; the too-low bias limit saturates with the heavy load only, and without it the
-// heavy load's mass is estimated.
+// Section 7.7 on ideal sensors and links: the field missions are flown; mean link error per
+// link (Table 7.1) is printed; the too-low bias limit saturates with the heavy load only, and
+// without it the heavy load's mass is estimated.
 TEST(Ch7Runs, FieldTrials) {
-  const auto light = run("ch7_field_light").metrics, heavy = run("ch7_field_heavy").metrics;
+  const auto light = run("ch7_field_light_ideal").metrics,
+             heavy = run("ch7_field_heavy_ideal").metrics;
   for (int l = 1; l <= 3; ++l) {
     const std::string k = "link" + std::to_string(l) + "_error_mean_m";
-    print("ch7_field_light " + k, light.at(k));
-    print("ch7_field_heavy " + k, heavy.at(k));
+    print("ch7_field_light_ideal " + k, light.at(k));
+    print("ch7_field_heavy_ideal " + k, heavy.at(k));
     EXPECT_LT(light.at(k), 1.0);
     EXPECT_LT(heavy.at(k), 1.5);
   }
   EXPECT_EQ(light.at("saturation_active_pct"), 0.0);
   EXPECT_GT(heavy.at("saturation_active_pct"), 10.0);
   const auto unsat =
-      run("ch7_field_heavy", {"controller.saturation.enabled=false"}, "_unsat").metrics;
-  print("ch7_field_heavy unsaturated link1_error_mean_m", unsat.at("link1_error_mean_m"));
+      run("ch7_field_heavy_ideal", {"controller.saturation.enabled=false"}, "_unsat").metrics;
+  print("ch7_field_heavy_ideal unsaturated link1_error_mean_m", unsat.at("link1_error_mean_m"));
   EXPECT_NEAR(unsat.at("load_mass_estimate_kg"), 2.2, 0.15);
   EXPECT_LT(unsat.at("link1_error_mean_m") + unsat.at("link2_error_mean_m") +
                 unsat.at("link3_error_mean_m"),
             heavy.at("link1_error_mean_m") + heavy.at("link2_error_mean_m") +
                 heavy.at("link3_error_mean_m"));
+}
+
+// Section 7.7 on the platform that flew it (ch7_field_light/heavy: 200 ms RTK extrapolated,
+// the autopilot's velocity, TDMA radio, attitude autopilots). The thesis: the mean link errors
+// stay below 0.4 m (light) and 0.6 m (heavy); the goal: the heavy load's mean over
+// the links within a factor of 1.5 of Table 7.1's (0.57 + 0.34 + 0.46) / 3. With the 200 ms
+// RTK velocity in the damping term instead, the loop rings (the reason for the autopilot's
+// velocity); the Chapter 9 fusion does better than the extrapolation.
+TEST(Ch7Runs, FieldTrialsOnTheirPlatform) {
+  const auto mean = [](const std::map<std::string, double>& m) {
+    return (m.at("link1_error_mean_m") + m.at("link2_error_mean_m") + m.at("link3_error_mean_m")) /
+           3.0;
+  };
+  const auto light = run("ch7_field_light").metrics, heavy = run("ch7_field_heavy").metrics;
+  for (int l = 1; l <= 3; ++l) {
+    const std::string k = "link" + std::to_string(l) + "_error_mean_m";
+    print("ch7_field_light " + k, light.at(k));
+    print("ch7_field_heavy " + k, heavy.at(k));
+    EXPECT_LT(light.at(k), 0.4);
+    EXPECT_LT(heavy.at(k), 0.6);
+  }
+  const double table_heavy = (0.57 + 0.34 + 0.46) / 3.0;
+  EXPECT_GT(mean(heavy), table_heavy / 1.5);
+  EXPECT_LT(mean(heavy), table_heavy * 1.5);
+  const auto ringing =
+      run("ch7_field_light", {"sensors.nav.velocity=navigation"}, "_rtk_velocity").metrics;
+  print("ch7_field_light with the RTK velocity: mean link error", mean(ringing));
+  EXPECT_GT(mean(ringing), 0.6);
+  for (const char* n : {"ch7_field_light", "ch7_field_heavy"}) {
+    const auto fused = run(std::string(n) + "_fused").metrics;
+    print(std::string(n) + "_fused mean link error", mean(fused));
+    EXPECT_LT(mean(fused), mean(std::string(n) == "ch7_field_light" ? light : heavy));
+  }
 }
 
 // Six vehicles on a ring graph (each sees two neighbours) converge with one load.

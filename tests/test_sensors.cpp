@@ -3,10 +3,12 @@
 // fix states, determinism by seed, perfect profiles exact, battery drain against closed form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "slung/agent/vehicle_sensors.hpp"
 #include "slung/platform/sensors.hpp"
 
 using namespace slung;
@@ -576,4 +578,49 @@ TEST(SensorsBattery, DrainMatchesClosedForm) {
   EXPECT_TRUE(battery_below(s, 0.3));
   EXPECT_FALSE(battery_below(s, 0.1));
   RecordProperty("hover_minutes_to_20pct", std::to_string(t / 60.0));
+}
+
+// Section 8.4.2: the autopilot's telemetry (25 Hz, 30 ms late) carries its own velocity
+// estimate. With sensors.nav.velocity autopilot the vehicle's velocity is that newest sample,
+// at most one telemetry period plus its latency old; the navigation's (raw RTK) is at least
+// the RTK latency old. The position stays the navigation's.
+TEST(SensorsVehicle, VelocityFromTheAutopilotIsTheTelemetrysNewest) {
+  const double dt = 0.001, a = 2.0;  // truth: v = a t along x
+  auto truth = [&](double t) {
+    PlatformTruth x;
+    x.v = Vec3(a * t, 0.0, 0.0);
+    x.p = Vec3(0.5 * a * t * t, 0.0, -5.0);
+    x.a = Vec3(a, 0.0, 0.0);
+    return x;
+  };
+  VehicleSensorParams p;
+  p.perfect = false;
+  p.gnss.sigma_p_fix = 0.0;
+  p.gnss.sigma_v_rtk = 0.0;
+  p.telemetry.sigma_v = 0.0;
+  p.telemetry.sigma_att = 0.0;
+  p.telemetry.latency = 0.03;
+  p.nav.mode = NavMode::kRaw;
+  VehicleSensorParams q = p;
+  q.velocity_from_autopilot = true;
+  ASSERT_EQ(validate(p, dt), "");
+  VehicleSensors nav, ap;
+  nav.init(p, dt, 7, truth(0).p, truth(0).v);
+  ap.init(q, dt, 7, truth(0).p, truth(0).v);
+  double worst_ap = 0.0, best_nav = 1e9;
+  for (long n = 0; n <= 5000; ++n) {
+    const double t = static_cast<double>(n) * dt;
+    nav.sense(t, truth(t), true);
+    ap.sense(t, truth(t), true);
+    if (t < 1.0) continue;
+    // Age of each velocity: v = a (t - age).
+    const double age_ap = t - ap.measurement().v.x() / a;
+    const double age_nav = t - nav.measurement().v.x() / a;
+    worst_ap = std::max(worst_ap, age_ap);
+    best_nav = std::min(best_nav, age_nav);
+    EXPECT_EQ(ap.measurement().p, nav.measurement().p) << "t = " << t;
+  }
+  EXPECT_LE(worst_ap, p.telemetry.latency + p.telemetry.period + 1.5 * dt);
+  EXPECT_GT(worst_ap, p.telemetry.latency - 1.5 * dt);
+  EXPECT_GE(best_nav, p.gnss.latency - 1.5 * dt);
 }

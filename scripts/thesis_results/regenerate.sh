@@ -7,7 +7,6 @@ set -e
 cd "$(dirname "$0")/../.."
 SLUNG=${SLUNG:-build/slung}
 OUT=${OUT:-runs/thesis}
-K=examples/field_trials
 R() { local name=$1; shift; "$SLUNG" run "$@" --out "$OUT/$name" >/dev/null; }
 REF="--set controller.reference.omega=1 --set controller.reference.v_max=3 --set controller.reference.a_max=1.5 --set controller.reference.j_max=3"
 LIN="--set controller.reference.omega=1 --set controller.reference.v_max=1000 --set controller.reference.a_max=1000 --set controller.reference.j_max=1000"
@@ -49,16 +48,19 @@ R ch7_design2 scenarios/ch7_design2.yaml
 R ch7_design2_rtk scenarios/ch7_design2_rtk.yaml
 R ch7_design2_rtk_fused scenarios/ch7_design2_rtk_fused.yaml
 R ch7_design2_outage scenarios/ch7_design2_outage.yaml
-R ch7_field_light scenarios/ch7_field_light.yaml
-R ch7_field_heavy scenarios/ch7_field_heavy.yaml
-for f in light heavy light_fused heavy_fused; do R field_$f $K/ch7_field_$f.yaml; done
-for f in light heavy; do R field_${f}_extrap $K/ch7_field_$f.yaml --set sensors.nav.mode=extrapolate; done
-for f in light heavy; do R field_${f}_bw12 $K/ch7_field_$f.yaml --set "uavs[0].autopilot.bandwidth=12" --set "uavs[1].autopilot.bandwidth=12" --set "uavs[2].autopilot.bandwidth=12"; done
-for f in light heavy; do for s in 1 2 3 4 5; do
-  R seeds/field_${f}_s$s $K/ch7_field_$f.yaml --seed $s
-  R seeds/ideal_${f}_s$s scenarios/ch7_field_$f.yaml --seed $s
-  R seeds/fused_${f}_s$s $K/ch7_field_${f}_fused.yaml --seed $s
-done; done
+for f in light heavy; do
+  R ch7_field_$f scenarios/ch7_field_$f.yaml
+  R ch7_field_${f}_fused scenarios/ch7_field_${f}_fused.yaml
+  R ch7_field_${f}_ideal scenarios/ch7_field_${f}_ideal.yaml
+  R field_${f}_rtkv scenarios/ch7_field_$f.yaml --set sensors.nav.velocity=navigation
+  R field_${f}_raw scenarios/ch7_field_$f.yaml --set sensors.nav.velocity=navigation --set sensors.nav.mode=raw
+  for s in 1 2 3 4 5; do
+    R seeds/field_${f}_s$s scenarios/ch7_field_$f.yaml --seed $s
+    R seeds/ideal_${f}_s$s scenarios/ch7_field_${f}_ideal.yaml --seed $s
+    R seeds/fused_${f}_s$s scenarios/ch7_field_${f}_fused.yaml --seed $s
+  done
+done
+/usr/bin/python3 scripts/thesis_results/design2_phase_margin.py > "$OUT/design2_phase_margin.txt"
 # Chapter 8
 R ch8_recovery scenarios/ch8_recovery.yaml
 R ch8_recovery_openloop scenarios/ch8_recovery.yaml --set coordinator.along_gain=0

@@ -23,6 +23,7 @@ void VehicleSensors::init(const VehicleSensorParams& p, double dt, std::uint64_t
   m_.p = p0;
   m_.v = v0;
   have_gnss_ = false;
+  have_v_autopilot_ = false;
   gnss_count_ = 0;
   enc_t_ = -1.0;
   m_.exact = p.perfect;
@@ -82,6 +83,8 @@ void VehicleSensors::sense(double t, const PlatformTruth& x, bool sensor_tick) {
     const Quat q_tel = quat_from_euler(ts.euler.x(), ts.euler.y(), ts.euler.z());
     q_att_ = have_att_ ? q_att_.slerp(p_.attitude_gain, q_tel).normalized() : q_tel;
     have_att_ = true;
+    v_autopilot_ = ts.v;
+    have_v_autopilot_ = true;
   }
   if (!have_att_) {
     q_att_ = Quat(x.R);  // before the first telemetry sample: the attitude at power-up
@@ -114,7 +117,7 @@ void VehicleSensors::sense(double t, const PlatformTruth& x, bool sensor_tick) {
   }
   const NavEstimate e = nav_.estimate(t);
   m_.p = e.p;
-  m_.v = e.v;
+  m_.v = p_.velocity_from_autopilot && have_v_autopilot_ ? v_autopilot_ : e.v;
   if (p_.nav.mode == NavMode::kFused && e.valid)
     m_.acc = R * (f_b_ - e.accel_bias) + g_ * Vec3::UnitZ();
   m_.fix = have_gnss_ ? last_gnss_.fix : GnssFix::kLost;

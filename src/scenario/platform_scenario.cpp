@@ -101,6 +101,9 @@ void read_vehicle_sensors(Section& s, VehicleSensorParams& p, double dt, bool wi
   p.nav.mode = mode == "raw"           ? NavMode::kRaw
                : mode == "extrapolate" ? NavMode::kExtrapolate
                                        : NavMode::kFused;
+  p.velocity_from_autopilot =
+      nv.choice("velocity", p.velocity_from_autopilot ? "autopilot" : "navigation",
+                {"navigation", "autopilot"}) == "autopilot";
   p.nav.estimate_bias = nv.boolean("estimate_bias", p.nav.estimate_bias);
   p.nav.accel_extra = nv.number("accel_extra", p.nav.accel_extra, non_negative());
   p.nav.history =

@@ -28,6 +28,9 @@ struct VehicleSensorParams {
   // telemetry sample by this fraction (a complementary filter, as an autopilot's estimator).
   double attitude_gain = 0.1;
   NavParams nav;
+  // Own velocity: false = the navigation's (RTK raw or extrapolated, or fused); true = the
+  // autopilot's own estimate (its EKF), the newest 25 Hz telemetry sample (Section 8.4.2).
+  bool velocity_from_autopilot = false;
   BatteryParams battery;
   double battery_soc0 = 1.0;  // initial state of charge
 };
@@ -89,6 +92,8 @@ class VehicleSensors {
   Navigation nav_;
   Quat q_att_ = Quat::Identity();
   bool have_att_ = false;
+  Vec3 v_autopilot_ = Vec3::Zero();  // newest telemetry velocity ({n}, m/s)
+  bool have_v_autopilot_ = false;
   double last_imu_t_ = -1.0;
   VehicleMeasurement m_;
   GnssSample last_gnss_;

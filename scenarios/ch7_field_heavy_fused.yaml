@@ -1,8 +1,8 @@
 # Thesis Section 7.7 (field trial, Table 7.1) on the platform that flew it (issue 14 item 5):
 # Design 2 on three hexacopters carrying a 2.2 kg load on 5 m ropes in a gusty 4-6 m/s side
 # wind, each vehicle on its own sensor chain, talking to the others over the TDMA radio.
-# Navigation raw: the latest RTK sample as it arrives (200 ms old), as the thesis
-# says it flew (Sec. 8.4.2 L2750: "fusing ... is not done in this work").
+# Navigation fused: the Chapter 9 estimator (IMU + delayed RTK, roll-back and
+# replay) -- the future work of thesis Ch. 9 L2939-2945, NOT what was flown.
 #
 # Where every value comes from ("thesis L123" = line 123 of the thesis text;
 # "SEED-NOTES L123" = SEED-NOTES.md (the design notes), the notes on the thesis' own on-board
@@ -13,7 +13,12 @@
 #   autopilot mode attitude ............. thesis Sec. 2.3 L264 (Pixhawk + APM:Copter does the low-level
 #                                         control), Sec. 8.4.2 L2744 (DUNE sends a desired acceleration,
 #                                         the Pixhawk computes roll, pitch and thrust) = Algorithm 5.1
-#   autopilot bandwidth 8 rad/s, damping 0.9, tilt_max 30 deg .. ASSUMPTION (no Pixhawk tuning given)
+#   autopilot bandwidth 8 rad/s, damping 0.9 .. ArduCopter 3.3 (the fork flown, thesis L2740), its
+#                                         default angle P of 4.5 1/s (STB_RLL_P/STB_PIT_P, config.h) on a faster
+#                                         rate loop: the attitude lags a command by 1/4.5 = 0.22 s at low
+#                                         frequency, as this model's 2 zeta / omega_n = 0.225 s does
+#                                         (omega_n = 9 zeta for any rate-loop damping; 0.9 is ASSUMED)
+#   tilt_max 30 deg ..................... ASSUMPTION (ArduCopter's ANGLE_MAX default is 45 deg)
 #   inertia, thrust limits (defaults) ... ASSUMPTION
 #   drag quadratic 0.06 (vehicle), 0.05 (load) .. ASSUMPTION
 #   start positions: 5 m equilateral triangle .. thesis Sec. 7.7 L2458 (also the desired formation)
@@ -38,7 +43,8 @@
 #   IMU 100 Hz and its noise, load cell sigma .. ASSUMPTION (Design 2 does not read the load cell; the
 #                                         IMU feeds the attitude the vehicle knows and, in the fused
 #                                         files only, the Chapter 9 filter)
-#   nav.mode raw ....................... thesis Sec. 8.4.2 L2750 (no fusion in the trials)
+#   nav.mode fused ..................... thesis Ch. 9 L2939-2945 (future work, not flown)
+#   nav.velocity navigation ............ the filter's own velocity (current, not 200 ms old)
 # Radio (links.type radio)
 #   TDMA, constant latency, no loss ..... thesis Sec. 2.7 L353 (Ubiquiti 5.8 GHz, TDMA: "constant
 #                                         transfer-delay"), Sec. 8.4.2 L2752-2765 (Rocket M5, AIRMAX,
@@ -54,8 +60,8 @@
 #                                         L136 ("the equivalent of a 10 m/s wind"); 8 N ASSUMPTION
 #   mission: climb 1 m/s, north at 2 m/s, accel 0.5 m/s^2 .. ASSUMPTION (thesis L2458: the pilot set
 #                                         velocities and accelerations by remote control; no numbers)
-name: ch7_field_heavy
-description: "Ch. 7 field trial (Table 7.1) on the 2016 platform: 3 x 2.2 kg, 2.2 kg load, RTK 10 Hz / 200 ms, raw nav, TDMA radio, gusty side wind"
+name: ch7_field_heavy_fused
+description: "Ch. 7 field trial (Table 7.1) on the 2016 platform: 3 x 2.2 kg, 2.2 kg load, RTK 10 Hz / 200 ms, fused nav, TDMA radio, gusty side wind"
 model: multibody
 sim:
   duration: 70
@@ -96,7 +102,7 @@ sensors:
   imu: {period: 0.01, accel_sigma: 0.05, gyro_sigma: 0.002}
   telemetry: {period: 0.04, latency: 0.03}
   load_cell: {sigma: 0.05}
-  nav: {mode: raw}
+  nav: {mode: fused}
 links: {type: radio, latency: 0.02, slot: 0.01}
 controller:
   type: passivity
