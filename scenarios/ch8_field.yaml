@@ -20,6 +20,15 @@
 #   not latch (catch.edge_margin 0.5: ASSUMED, about a third of a 1.5 m hobby-plane span).
 # - The formation's link gain kappa 0.65, the on-board configuration's (SEED-NOTES): with the
 #   simulation's kappa 8 of ch8_recovery the 200 ms loop oscillates until the cables snap.
+# - The along-track profile open loop, as the thesis designed it (coordinator.along_gain 0, the
+#   default). The formation's velocity and bias loop at k 4, Lambda 2 (the Chapter 7 defaults),
+#   below Section 8.4.5's "higher bandwidth than the cross-track coordination controller" that
+#   ch8_recovery's defaults follow (k 15, Lambda 22.5): at that bandwidth the 200 ms RTK velocity
+#   makes the formation ring and the attempt is retried; with the autopilot's velocity instead
+#   (sensors.nav.velocity autopilot) it catches, but its 25 Hz noise times k = 15 reaches the
+#   airframe as thrust jumps (slung's rotors have no spin-up lag), 11 % of the weight at the 99th
+#   percentile in check-run --newton. So the formation trails the open-loop profile here
+#   (Delta theta_hat / Lambda; docs/seed-notes.md, Ch. 8).
 name: ch8_field
 description: "Ch. 8 net-recovery trial as flown (Dec 2016): gusty 3.5 m/s wind, code-GPS fixed-wing, RTK 200 ms extrapolated, TDMA, net weak point"
 model: recovery
@@ -48,6 +57,6 @@ sensors:
   nav: {mode: extrapolate}
 network: {latency: 0.03, slot: 0.005}
 catch: {edge_margin: 0.5}
-formation: {kappa: [0.65, 0.65, 0.65]}
+formation: {kappa: [0.65, 0.65, 0.65], k: 4, Lambda: [2, 2, 2]}
 controller: {period: 0.02}
 log: {rate_hz: 50}

@@ -2,11 +2,16 @@
 // the figures of the foundation issue.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "slung/control/controllers.hpp"
 #include "slung/io/run.hpp"
@@ -212,6 +217,75 @@ TEST(Ch7Runs, FieldTrialsOnTheirPlatform) {
     const auto fused = run(std::string(n) + "_fused").metrics;
     print(std::string(n) + "_fused mean link error", mean(fused));
     EXPECT_LT(mean(fused), mean(std::string(n) == "ch7_field_light" ? light : heavy));
+  }
+}
+
+namespace {
+// One column per name of a run's log.csv, as numbers.
+std::map<std::string, std::vector<double>> read_log(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string v; std::getline(ls, v, ',') && k < names.size(); ++k)
+      cols[names[k]].push_back(std::stod(v));
+  }
+  return cols;
+}
+}  // namespace
+
+// Issue 14.2, the along-track profile open loop as the thesis designed it (along_gain 0).
+// Integrating xi = v - v^d - Gamma u of (7.50)-(7.51) with Y = I over the start, the
+// multirotors' mean along-track position falls behind the profile by the mean change of the
+// bias estimate over Lambda (Gamma u cancels between the two ends of the one link):
+// x - x_profile = Delta theta_hat / Lambda. The estimate must learn the drag's rise with speed
+// (about 5 N per multirotor), so the Chapter 7 defaults (Lambda 2) leave the formation metres
+// behind (the issue's 31 m catch for r_c 40), and the bandwidth of Section 8.4.5 (Lambda 22.5)
+// a fraction of a metre.
+TEST(Ch8Runs, OpenLoopProfileLagIsTheBiasChangeOverLambda) {
+  const double dtc = 0.1;  // coordinator.period: ref.along is the profile one period ahead
+  // Section 8.4.5's rule for the default: critically damped at 1.5 x the high-gain generator's
+  // 2.0 rad/s, m = 2.2 kg multirotor + half the 0.6 kg net.
+  const double Lambda_rule = (2.2 + 0.3) * 3.0 * 3.0;
+  for (const auto& [tag, sets, Lambda] :
+       std::vector<std::tuple<std::string, std::vector<std::string>, double>>{
+           {"_bandwidth", {}, Lambda_rule},
+           {"_ch7_gains", {"formation.k=4", "formation.Lambda=[2,2,2]"}, 2.0}}) {
+    run("ch8_recovery", sets, tag);
+    const auto c =
+        read_log(fs::path(SLUNG_TEST_TMP) / "runs_OpenLoopProfileLagIsTheBiasChangeOverLambda" /
+                 ("ch8_recovery" + tag) / "log.csv");
+    std::size_t i0 = 0, i1 = 0;
+    while (i0 < c.at("t").size() && c.at("sup.mode")[i0] != 2.0) ++i0;  // start
+    while (i1 < c.at("t").size() && c.at("fw.caught")[i1] < 0.5) ++i1;  // the catch
+    ASSERT_LT(i1, c.at("t").size()) << tag;
+    ASSERT_LT(i0, i1) << tag;
+    // Runway heading 0 from the origin: along-track = north.
+    auto lag = [&](std::size_t i) {
+      const double mid = 0.5 * (c.at("uav1.p.x")[i] + c.at("uav2.p.x")[i]);
+      // ref.along is the profile at the coordinator's last tick + one period.
+      const double t = c.at("t")[i], lead = dtc - std::fmod(t + 1e-9, dtc);
+      return mid - (c.at("ref.along")[i] - lead * c.at("ref.v.x")[i]);
+    };
+    auto theta = [&](std::size_t i) {
+      return 0.5 * (c.at("uav1.ctrl.theta_hat.x")[i] + c.at("uav2.ctrl.theta_hat.x")[i]);
+    };
+    const double d_lag = lag(i1) - lag(i0), predicted = (theta(i1) - theta(i0)) / Lambda;
+    print("ch8_recovery" + tag + " formation lag gained over the start (m)", d_lag);
+    print("ch8_recovery" + tag + " Delta theta_hat / Lambda (m)", predicted);
+    print("ch8_recovery" + tag + " catch_net_along_m", c.at("net.along")[i1]);
+    // One coordinator period of the profile's speed change bounds the ref.along timing.
+    EXPECT_NEAR(d_lag, predicted, 0.15) << tag;
+    if (tag == "_bandwidth")
+      EXPECT_GT(d_lag, -1.0);
+    else
+      EXPECT_LT(d_lag, -2.0);
   }
 }
 

@@ -63,8 +63,18 @@ done
 /usr/bin/python3 scripts/thesis_results/design2_phase_margin.py > "$OUT/design2_phase_margin.txt"
 # Chapter 8
 R ch8_recovery scenarios/ch8_recovery.yaml
-R ch8_recovery_openloop scenarios/ch8_recovery.yaml --set coordinator.along_gain=0
-for rc in 10 15 20 30 60; do R ch8_rc$rc scenarios/ch8_recovery.yaml --set runway.r_c=$rc; done
+# Issue 14.2: before the fix (the Chapter 7 formation gains, open loop), and the pull it needed
+C7="--set formation.k=4 --set formation.Lambda=[2,2,2]"
+R ch8_recovery_ch7gains scenarios/ch8_recovery.yaml $C7
+R ch8_recovery_pull scenarios/ch8_recovery.yaml $C7 --set coordinator.along_gain=0.5
+for rc in 10 15 20 30 60; do
+  R ch8_rc$rc scenarios/ch8_recovery.yaml --set runway.r_c=$rc
+  R ch8_ch7gains_rc$rc scenarios/ch8_recovery.yaml --set runway.r_c=$rc $C7
+done
+for vr in 2 3 5 6; do
+  R ch8_vrel$vr scenarios/ch8_recovery.yaml --set coordinator.v_rel=$vr
+  R ch8_ch7gains_vrel$vr scenarios/ch8_recovery.yaml --set coordinator.v_rel=$vr $C7
+done
 R ch8_gust_miss scenarios/ch8_gust_miss.yaml
 for f in pilot battery link link_pair rtk overweight; do R ch8_fault_$f scenarios/ch8_fault_$f.yaml; done
 "$SLUNG" sweep scenarios/ch8_recovery.yaml --seeds 20 --jobs 1 --out "$OUT/sweep_ch8_recovery" >/dev/null

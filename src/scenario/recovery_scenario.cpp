@@ -13,6 +13,9 @@ namespace slung::scenario {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// The formation's bandwidth over the high-gain cross-track generator's (Section 8.4.5: "higher";
+// the thesis gives no ratio, 1.5 is slung's choice).
+constexpr double kFormationOverCrossTrack = 1.5;
 
 void read_profile(Section s, TrackingGeneratorParams& p) {
   p.order = static_cast<int>(s.integer("order", p.order, 2, 3));
@@ -239,9 +242,16 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   p.graph = complete_graph(2);
   p.x_d = {w.initial[0].p, w.initial[1].p};
   p.kappa = fo.vec3("kappa", p.kappa, positive());
-  p.k = fo.number("k", p.k, positive());
+  // Section 8.4.5 (L2803): the formation "to a higher bandwidth than the cross-track
+  // coordination controller" with "a high relative damping factor". Each vehicle's velocity and
+  // bias loop, m xi' = -k xi - theta~ with theta_hat' = Lambda xi (7.50)-(7.51), is
+  // m s^2 + k s + Lambda: critically damped at omega_f = kFormationOverCrossTrack times the
+  // high-gain generator's omega, m the multirotor plus half the net.
+  const double m_f = u.params.mass + 0.5 * nm;
+  const double omega_f = kFormationOverCrossTrack * team.profiles[2].omega;
+  p.k = fo.number("k", 2.0 * m_f * omega_f, positive());
   p.Gamma = fo.vec3("Gamma", p.Gamma, positive());
-  p.Lambda = fo.vec3("Lambda", p.Lambda, positive());
+  p.Lambda = fo.vec3("Lambda", Vec3::Constant(m_f * omega_f * omega_f), positive());
   Section sat = fo.child("saturation");
   p.saturate = sat.boolean("enabled", true);
   p.theta_max = sat.number("theta_max", 20.0, positive());

@@ -25,8 +25,9 @@ struct NetRecoveryParams {
   double coordinator_dt = 0.1;      // s, the coordinator's period (the thesis' 10 Hz)
   AlongTrackParams along;
   double along_hold_gain = 0.5;  // 1/s, along-track position hold outside the start profile
-  // 1/s: during start, v += along_gain (x_profile - x_net); 0 = the profile purely open loop.
-  double along_gain = 0.5;
+  // 1/s: during start, v += along_gain (x_profile - x_net); 0 (the thesis' scheme) = the
+  // profile purely open loop.
+  double along_gain = 0.0;
   // s, time constant of the low-pass on the fixed-wing's velocity (from its RTK broadcast) that
   // the impact prediction, the plan and the start test use: a gust does not jerk them.
   double v_f_tau = 2.0;
