@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "slung/control/controllers.hpp"
+#include "slung/io/log_csv.hpp"
 #include "slung/io/run.hpp"
 
 using namespace slung;
@@ -220,26 +221,6 @@ TEST(Ch7Runs, FieldTrialsOnTheirPlatform) {
   }
 }
 
-namespace {
-// One column per name of a run's log.csv, as numbers.
-std::map<std::string, std::vector<double>> read_log(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::size_t k = 0;
-    for (std::string v; std::getline(ls, v, ',') && k < names.size(); ++k)
-      cols[names[k]].push_back(std::stod(v));
-  }
-  return cols;
-}
-}  // namespace
-
 // Issue 14.2, the along-track profile open loop as the thesis designed it (along_gain 0).
 // Integrating xi = v - v^d - Gamma u of (7.50)-(7.51) with Y = I over the start, the
 // multirotors' mean along-track position falls behind the profile by the mean change of the
@@ -258,9 +239,11 @@ TEST(Ch8Runs, OpenLoopProfileLagIsTheBiasChangeOverLambda) {
            {"_bandwidth", {}, Lambda_rule},
            {"_ch7_gains", {"formation.k=4", "formation.Lambda=[2,2,2]"}, 2.0}}) {
     run("ch8_recovery", sets, tag);
-    const auto c =
-        read_log(fs::path(SLUNG_TEST_TMP) / "runs_OpenLoopProfileLagIsTheBiasChangeOverLambda" /
-                 ("ch8_recovery" + tag) / "log.csv");
+    const io::LogTable log = io::read_log_csv(fs::path(SLUNG_TEST_TMP) /
+                                              "runs_OpenLoopProfileLagIsTheBiasChangeOverLambda" /
+                                              ("ch8_recovery" + tag) / "log.csv");
+    std::map<std::string, std::vector<double>> c;
+    for (std::size_t k = 0; k < log.columns.size(); ++k) c[log.columns[k]] = log.data[k];
     std::size_t i0 = 0, i1 = 0;
     while (i0 < c.at("t").size() && c.at("sup.mode")[i0] != 2.0) ++i0;  // start
     while (i1 < c.at("t").size() && c.at("fw.caught")[i1] < 0.5) ++i1;  // the catch
