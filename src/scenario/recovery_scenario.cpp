@@ -179,7 +179,7 @@ void read_recovery(Section& root, Scenario& sc, long long seed_override) {
   net0.q = qn;
   w.initial.clear();
   for (int k = 0; k < 2; ++k) {
-    const Vec3 corner(0.0, (k == 0 ? -0.5 : 0.5) * w.net_width, -0.5 * w.net_height);
+    const Vec3 corner = net_corner(w.net_width, w.net_height, k);
     MbInitialBody b;
     b.p = net0.p + qn * corner + Vec3(0, 0, -cable_len);
     b.q = qn;

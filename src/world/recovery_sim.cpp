@@ -152,8 +152,8 @@ Vec3 RecoveryPlant::catch_force(const MbVector& x, Vec3* torque_net) const {
   const Vec3& h = state_.catch_point_net;
   if (model_.catch_model == CatchModel::kSpring) {
     // The lumped spring-damper from the hook point, {n}.
-    const Vec3 p_att = pn + R * h;
-    const Vec3 v_att = vn + R * wn.cross(h);
+    Vec3 p_att, v_att;
+    body_point(pn, vn, R, wn, h, p_att, v_att);
     const Vec3 F = -model_.catch_stiffness * (pf - p_att) - model_.catch_damping * (vf - v_att);
     if (torque_net) *torque_net = h.cross(R.transpose() * (-F));
     return F;
@@ -165,12 +165,11 @@ Vec3 RecoveryPlant::catch_force(const MbVector& x, Vec3* torque_net) const {
   const double m_fw = m.bodies[static_cast<std::size_t>(fw)].mass;
   Vec3 F = Vec3::Zero();
   for (int j = 0; j < 4; ++j) {
-    const Vec3 c(0.0, (j % 2 == 0 ? -0.5 : 0.5) * model_.net_width,
-                 (j < 2 ? -0.5 : 0.5) * model_.net_height);
+    const Vec3 c = net_corner(model_.net_width, model_.net_height, j);
     // Rest length: the unstretched mesh from the hook point to the corner.
     const double L0 = std::max(me.min_leg, (1.0 + me.slack) * (h - c).norm());
-    const Vec3 pc = pn + R * c;
-    const Vec3 vc = vn + R * wn.cross(c);
+    Vec3 pc, vc;
+    body_point(pn, vn, R, wn, c, pc, vc);
     const Vec3 e = pf - pc;
     const double l = e.norm();
     if (l <= L0) continue;  // slack: a net only pulls

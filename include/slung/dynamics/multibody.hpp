@@ -117,6 +117,15 @@ inline Vec3 mb_velocity(const MultibodyModel& m, const MbVector& x, int b) {
 Quat mb_attitude(const MultibodyModel& m, const MbVector& x, int b);
 Vec3 mb_body_rate(const MultibodyModel& m, const MbVector& x, int b);
 
+// A point fixed on a rigid body at r ({b}, m), from the body's position p and velocity v ({n})
+// and its attitude R_nb and body rate omega ({b}): its position and, (4.38) d/dt (R r) =
+// R (omega x r), its velocity ({n}).
+inline void body_point(const Vec3& p, const Vec3& v, const Mat3& R, const Vec3& omega,
+                       const Vec3& r, Vec3& pos, Vec3& vel) {
+  pos = p + R * r;
+  vel = v + R * omega.cross(r);
+}
+
 // Cable geometry (ends, length, rate) for all cables at x; fills ws.cable and ws.R/omega.
 void mb_kinematics(const MultibodyModel& m, MbWorkspace& ws, const MbVector& x);
 

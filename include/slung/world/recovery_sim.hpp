@@ -84,6 +84,12 @@ struct NetMeshParams {
   }
 };
 
+// Corner j of the net's frame in {net} (x normal, y along the rods, z down), m: j = 0, 1 the top
+// rod's ends (-y, +y), where the cables hold it; j = 2, 3 the bottom rod's.
+inline Vec3 net_corner(double width, double height, int j) {
+  return Vec3(0.0, (j % 2 == 0 ? -0.5 : 0.5) * width, (j < 2 ? -0.5 : 0.5) * height);
+}
+
 struct RecoverySimModel {
   // Bodies uav1, uav2 (rigid), net (rigid), fw (point; moved by the fixed-wing model until the
   // catch); cables 0, 1: uav k -> net top corner k (rigid).
