@@ -211,11 +211,10 @@ TEST(RecoverySim, TheCatchAsBuiltAgainstFigure818) {
 // with catch.edge_margin just above dy only the wing meets the mesh and the fixed-wing flies on
 // (a miss, "wing_only" in the sweep), just below it the hooks latch as before.
 TEST(RecoverySim, TheNetsFreeSideEdgeDoesNotHold) {
-  const Ran base = run("ch8_recovery");
-  ASSERT_EQ(base.metric("caught_count"), 1);
   const auto sc0 = scenario::load_scenario(scen("ch8_recovery"), {});
   RecoverySim sim0(sc0.recovery, sc0.seed);
   while (!sim0.done() && !sim0.state().caught) ASSERT_FALSE(sim0.step().has_value());
+  ASSERT_TRUE(sim0.state().caught);  // the nominal pass catches
   const double dy = 2.5 - std::abs(sim0.state().out.catch_hit.hit.x());
   std::printf("[measured] ch8_recovery crosses %.3f m inside the side edge\n", dy);
   ASSERT_GT(dy, 0.05);
